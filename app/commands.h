@@ -1,0 +1,13 @@
+// Each CLI command lives in its own app/*.cpp and registers a CLI11 subcommand here.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace vibrobed::app {
+
+// Every register function adds one subcommand to `root`; its callback runs the command and
+// sets `exitCode` (0 = success). Called from main.cpp in this order.
+void registerRunCommand(CLI::App& root, int& exitCode);      // app/headless_run.cpp
+void registerScenesCommand(CLI::App& root, int& exitCode);   // app/scenes_command.cpp
+void registerBenchCommand(CLI::App& root, int& exitCode);    // app/bench.cpp
+
+}  // namespace vibrobed::app

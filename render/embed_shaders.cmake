@@ -1,0 +1,12 @@
+# Turns every shaders/*.vert|*.frag into a C++ string table (render/shader_source.h).
+file(GLOB files ${SHADER_DIR}/*.vert ${SHADER_DIR}/*.frag)
+list(SORT files)
+set(body "// generated from shaders/ by render/embed_shaders.cmake\n#include \"render/shader_source.h\"\n#include <cstring>\nnamespace vibrobed::render {\nnamespace {\nstruct Entry { const char* name; const char* text; };\nconst Entry kShaders[] = {\n")
+foreach(f ${files})
+  get_filename_component(name ${f} NAME)
+  file(READ ${f} text)
+  string(APPEND body "  {\"${name}\", R\"glsl(${text})glsl\"},\n")
+endforeach()
+string(APPEND body "};\n}  // namespace\nconst char* shaderSource(const char* name) {\n  for (const Entry& e : kShaders) if (std::strcmp(e.name, name) == 0) return e.text;\n  return nullptr;\n}\n}  // namespace vibrobed::render\n")
+file(WRITE ${OUT}.tmp "${body}")
+file(COPY_FILE ${OUT}.tmp ${OUT} ONLY_IF_DIFFERENT)

@@ -1,0 +1,84 @@
+// The immutable Model compiled from a Scene (STYLE.md §1): species, mixed pair parameters,
+// box, vibration, gas, time steps and feature switches. Stages take `const Model&`.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "sim/gas/gas_model.h"
+#include "sim/vec3.h"
+#include "sim/vibration.h"
+
+namespace vibrobed::sim {
+
+constexpr int kMaxSpecies = 8;
+
+enum class Integrator { FirstOrder, VelocityVerlet };  // eqs. 2.15-2.17 | velocity Verlet
+
+struct Species {
+  std::string name;
+  double density = 2525;       // rho_s [kg/m^3]
+  double radius = 55e-6;       // mean R_p [m]
+  double radiusSigma = 0;      // Gaussian sigma of R_p [m]
+  double radiusMin = 55e-6;    // truncation of the distribution [m]
+  double radiusMax = 55e-6;    // [m]
+  int count = 0;               // mobile particles of this species
+  std::array<float, 3> color{0.8f, 0.8f, 0.8f};  // sRGB [0, 1]
+};
+
+// Contact law parameters of one pair type (species-species or species-wall), derived once.
+struct PairParameters {
+  double normalStiffness = 0;      // k_n [N/m], eq. 2.2
+  double tangentialStiffness = 0;  // k_t [N/m], eq. 2.18
+  double normalDamping = 0;        // c_n: eta_n = c_n sqrt(m_eff) [sqrt(kg)/s], eq. 2.7 with k_n folded in
+  double tangentialDamping = 0;    // c_t: eta_t = c_t sqrt(m_eff) (m'_eff = 2/7 m_eff folded in), eq. 2.8
+  double friction = 0;             // mu [-], eq. 2.5
+  double restitutionNormal = 1;    // e_n [-], eq. 2.6 (kept for reports)
+  double restitutionTangential = 1;  // e_t [-]
+};
+
+// A plane fixed to the box: points x with dot(normal, x) >= offset are inside. Walls of eq. 2.10.
+struct Plane {
+  Vec3 normal;        // unit, pointing into the domain
+  double offset = 0;  // [m]
+  std::string name;   // "x-", "x+", ..., or "plane N"
+};
+
+struct Box {
+  Vec3 size;  // L_x (width), L_y (depth), L_z (height) [m]; box frame origin at the bottom-left-front corner
+};
+
+struct Model {
+  std::string name;                  // scene name
+  std::string sourcePath;            // scene file
+  std::vector<Species> species;      // mobile species (glued wall particles use a species too)
+  int nSpecies = 0;
+  std::vector<PairParameters> pairs;      // (nSpecies x nSpecies), symmetric, eqs. 2.2-2.9
+  std::vector<PairParameters> wallPairs;  // (nSpecies), walls: infinite mass and radius, eq. 2.10
+  Box box;
+  std::vector<Plane> planes;         // the six box faces (those not disabled) + extra planes
+  Vibration vibration;               // eqs. 2.22-2.24
+  Vec3 gravity{0, 0, -9.81};         // g [m/s^2] in the lab
+  GasModel gas;
+
+  Integrator integrator = Integrator::FirstOrder;
+  double particleTimeStep = 0;       // Delta t [s], eq. 2.20
+  double stepsPerContact = 10;       // K_N actually achieved for the reference pair [-], eq. 2.20
+  double contactTime = 0;            // t_contact,n of the reference pair [s], eq. 2.18
+  double gasTimeStep = 0;            // DT [s]; == particleTimeStep * particleStepsPerGasStep
+  int particleStepsPerGasStep = 1;   // Delta t sub-steps inside each DT (fig. 2.13)
+
+  double neighborSkin = 0;           // Verlet skin [m], eq. 2.21
+  int sortEveryRebuilds = 20;        // spatial re-sort of particle memory every N list builds
+  double maxOverlapLimit = 0.05;     // checkState: overlap / d above this stops the run [-]
+
+  bool tangentialHistory = true;     // false when every mu (pairs and walls) is 0
+  double endTime = 0;                // simulated time of a run [s]
+  double settleTime = 0;             // settling before the vibration starts (t < 0) [s]
+  double outputInterval = 0;         // stats.csv row spacing [s]
+  unsigned long long seed = 1;       // packing and radius draws
+
+  const PairParameters& pair(int a, int b) const { return pairs[a * nSpecies + b]; }
+};
+
+}  // namespace vibrobed::sim

@@ -1,0 +1,50 @@
+// Data that can always be rebuilt from Model + State (STYLE.md §1): cell and neighbor lists,
+// tangential-spring history attached to the list, per-thread force buffers, solver scratch.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "sim/profile.h"
+#include "sim/vec3.h"
+
+namespace vibrobed::sim {
+
+// Half Verlet list in CSR form: owner i holds partners j > i, ascending (eq. 2.21).
+struct NeighborList {
+  std::vector<std::int32_t> start;    // (nParticles + 1) offsets into partner
+  std::vector<std::int32_t> partner;  // (nEntries) j
+  std::vector<Vec3> history;          // tangential spring xi [m] (nEntries), empty when mu == 0
+  std::vector<Vec3> positionAtBuild;  // [m] (nParticles) for the half-skin rebuild criterion
+  std::vector<int> threadBegin;       // owner ranges per thread, balanced on entries (nThreads + 1)
+  long long builds = 0;
+  bool valid = false;
+};
+
+// Particles near a plane: candidate wall contacts, with their tangential history.
+struct WallList {
+  std::vector<std::int32_t> particle;  // (nEntries)
+  std::vector<std::int32_t> plane;     // (nEntries)
+  std::vector<Vec3> history;           // [m] (nEntries), empty when mu == 0
+};
+
+struct CellGrid {
+  int nx = 0, ny = 0, nz = 0;
+  double cellSize = 0;                 // [m] >= 2 R_max + skin
+  Vec3 origin;                         // [m]
+  std::vector<std::int32_t> cellStart; // (nCells + 1)
+  std::vector<std::int32_t> items;     // particle indices sorted by cell
+  std::vector<std::int32_t> cellOf;    // (nParticles)
+};
+
+struct Workspace {
+  NeighborList neighbors;
+  WallList walls;
+  CellGrid cells;
+  int nThreads = 1;
+  std::vector<std::vector<Vec3>> threadForce;   // per-thread force accumulators (nThreads x nParticles)
+  std::vector<std::vector<Vec3>> threadTorque;
+  double maxOverlapRatio = 0;                   // max delta / d of the last contact pass [-]
+  Profile profile;
+};
+
+}  // namespace vibrobed::sim

@@ -1,0 +1,22 @@
+# One test binary per module folder; tests whose suite name ends in Long / Stress get those labels.
+include(GoogleTest)
+function(vibrobed_test_binary name dir libs)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  file(GLOB support CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+  add_executable(${name} ${srcs} ${support})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE VIBROBED_BINARY="$<TARGET_FILE:vibrobed>")
+  gtest_discover_tests(${name} TEST_FILTER "-*Long.*:*Stress.*" DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 900)
+  gtest_discover_tests(${name} TEST_FILTER "*Long.*" TEST_PREFIX "long." DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS long TIMEOUT 7200)
+  gtest_discover_tests(${name} TEST_FILTER "*Stress.*" TEST_PREFIX "stress." DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS stress TIMEOUT 3600)
+endfunction()
+vibrobed_test_binary(sim_tests sim vibrobed_sim)
+vibrobed_test_binary(render_tests render vibrobed_render)
+vibrobed_test_binary(app_tests app vibrobed_app)
