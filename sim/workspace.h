@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/gas/gas_workspace.h"
 #include "sim/profile.h"
 #include "sim/vec3.h"
 
@@ -45,6 +46,7 @@ struct Workspace {
   std::vector<std::vector<Vec3>> threadTorque;
   double maxOverlapRatio = 0;                   // max delta / d of the last contact pass [-]
   Profile profile;
+  GasWorkspace gas;                             // gas solver scratch (empty when the gas is off)
 };
 
 }  // namespace vibrobed::sim

@@ -1,0 +1,63 @@
+// Void fraction per cell from particle volumes, thesis eq. 2.14, with exact sphere-slab weights.
+#include "sim/coupling/void_fraction.h"
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <cmath>
+
+#include "sim/coupling/drag.h"
+#include "sim/gas/grid.h"
+
+namespace vibrobed::sim {
+
+namespace {
+
+// fraction of a sphere of radius R below the plane at signed distance t from its centre
+double sphereBelow(double t, double R) {
+  if (t <= -R) return 0;
+  if (t >= R) return 1;
+  const double a = R + t;
+  return a * a * (2 * R - t) / (4 * R * R * R);
+}
+
+}  // namespace
+
+AxisWeights axisWeights(double x, double R, double h, int n) {
+  AxisWeights aw;
+  const int lo = std::clamp(static_cast<int>(std::floor((x - R) / h)), 0, n - 1);
+  const int hi = std::clamp(static_cast<int>(std::floor((x + R) / h)), 0, n - 1);
+  aw.first = lo;
+  aw.count = hi - lo + 1;
+  assert(aw.count <= kMaxCellSpan && "particle larger than the gas cells allow");
+  for (int m = lo; m <= hi; ++m) {
+    const double below = m == lo ? 0.0 : sphereBelow(m * h - x, R);
+    const double above = m == hi ? 1.0 : sphereBelow((m + 1) * h - x, R);
+    aw.w[m - lo] = above - below;
+  }
+  return aw;
+}
+
+void computeVoidFraction(const Model& model, State& state, Workspace& work) {
+  const GasGrid g(model.gas);
+  std::vector<double>& eps = state.gas.voidFraction;
+  std::vector<double> solid(g.nCells(), 0.0);
+  for (int p = 0; p < state.nParticles; ++p) {
+    const Vec3& x = state.position[p];
+    const double R = state.radius[p];
+    const double volume = 4.0 / 3.0 * M_PI * R * R * R;
+    const AxisWeights wx = axisWeights(x.x, R, g.h[0], g.n[0]);
+    const AxisWeights wy = axisWeights(x.y, R, g.h[1], g.n[1]);
+    const AxisWeights wz = axisWeights(x.z, R, g.h[2], g.n[2]);
+    for (int c = 0; c < wz.count; ++c)
+      for (int b = 0; b < wy.count; ++b)
+        for (int a = 0; a < wx.count; ++a)
+          solid[g.cell(wx.first + a, wy.first + b, wz.first + c)] += wx.w[a] * wy.w[b] * wz.w[c] * volume;
+  }
+  const double V = g.volume();
+  eps.resize(g.nCells());
+  for (int c = 0; c < g.nCells(); ++c) eps[c] = 1 - solid[c] / V;
+  mapDragToGrid(model, state);
+}
+
+}  // namespace vibrobed::sim

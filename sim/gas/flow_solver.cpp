@@ -1,0 +1,369 @@
+// Gas flow solver, thesis §2.2.8 (eqs. 2.25-2.28) and eq. 2.38, in the frame of the vibrating box.
+//
+// Design note (one gas step DT, backward Euler in p and in the drag, explicit elsewhere):
+//  1. momentum on every solved face f normal to d (eq. 2.26, velocity form, box frame):
+//       eps_f rho_f (u_f' - u_f)/DT = -eps_f dp'/dx_d - beta_f u_f' + betaVelocity_f
+//                                     + eps_f [-rho_f (u.grad) u_d + mu (lap u_d + 1/3 d_d div u)]
+//                                     + eps_f rho_f (g_d - abar_d)
+//     gives u_f' = a_f - b_f (p'_R - p'_L). abar = (v_box(t) - v_box(t - DT)) / DT, the exact
+//     mean box acceleration over the step, so a gas at rest in the lab stays at rest.
+//  2. continuity (eq. 2.25) per cell, def_c = eps' rho' - (eps rho) + DT/V sum_f +-A eps_f rho_f u_f'.
+//     Newton-Picard on p: J dp = -def, J symmetric positive definite (rho_f lagged one
+//     iteration), Eigen SimplicialLDLT with the symbolic factorization kept in the workspace.
+//     Accepted when max |def_c| / (eps rho)_c < tolerance (eq. 2.38), after at least one solve
+//     (skipping it would make the step explicit in p and acoustically unstable).
+//  3. the accepted fluxes update eps rho conservatively, and p = rho R T / M (eq. 2.27), so the
+//     gas mass in a closed box changes only by round-off, whatever the tolerance.
+#include "sim/gas/flow_solver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "sim/errors.h"
+#include "sim/gas/grid.h"
+#include "sim/vibration.h"
+
+namespace vibrobed::sim {
+
+namespace {
+
+struct FaceCells {
+  int left = -1, right = -1;  // cells on the - and + side along d; -1 outside the box
+};
+
+FaceCells cellsOfFace(const GasGrid& g, int d, std::array<int, 3> ijk) {
+  FaceCells fc;
+  const int id = ijk[d];
+  if (id > 0) {
+    auto l = ijk;
+    l[d] = id - 1;
+    fc.left = g.cell(l);
+  }
+  if (id < g.n[d]) fc.right = g.cell(ijk);
+  return fc;
+}
+
+// ghost rule for a tangential neighbour of u_d across the box face normal to e: no-slip mirrors
+// the velocity (zero at the wall), every other face type has zero gradient (free slip).
+double tangentialNeighbour(const GasModel& gas, const std::vector<double>& u, const GasGrid& g, int d,
+                           std::array<int, 3> ijk, int e, int step) {
+  const double self = u[g.face(d, ijk)];
+  const int ie = ijk[e] + step;
+  if (ie < 0 || ie >= g.n[e]) {
+    const GasBoundary type = gas.boundary[2 * e + (step < 0 ? 0 : 1)].type;
+    return type == GasBoundary::NoSlipWall ? -self : self;
+  }
+  ijk[e] = ie;
+  return u[g.face(d, ijk)];
+}
+
+// normal neighbour of u_d along d; beyond the outermost face: zero gradient
+double normalNeighbour(const std::vector<double>& u, const GasGrid& g, int d, std::array<int, 3> ijk, int step) {
+  const int id = ijk[d] + step;
+  if (id < 0 || id > g.n[d]) return u[g.face(d, ijk)];
+  ijk[d] = id;
+  return u[g.face(d, ijk)];
+}
+
+template <class F>
+void forEachFace(const GasGrid& g, int d, F&& f) {
+  const auto e = g.faceExtent(d);
+  for (int k = 0; k < e[2]; ++k)
+    for (int j = 0; j < e[1]; ++j)
+      for (int i = 0; i < e[0]; ++i) f(std::array<int, 3>{i, j, k}, g.face(d, i, j, k));
+}
+
+double clampedVoidFraction(const GasModel& gas, double eps) { return std::max(eps, gas.minVoidFraction); }
+
+// velocity of component e interpolated to the centre of the d face (e != d): mean of the four
+// e faces around it, using the interior cell only when the face is on the box boundary.
+double interpolatedVelocity(const GasState& s, const GasGrid& g, int d, std::array<int, 3> ijk, int e) {
+  double sum = 0;
+  int count = 0;
+  for (int side = -1; side <= 0; ++side) {
+    auto c = ijk;
+    c[d] += side;
+    if (c[d] < 0 || c[d] >= g.n[d]) continue;
+    for (int up = 0; up <= 1; ++up) {
+      auto f = c;
+      f[e] += up;
+      sum += s.velocity[e][g.face(e, f)];
+      ++count;
+    }
+  }
+  return count ? sum / count : 0.0;
+}
+
+}  // namespace
+
+void allocateGasState(const Model& model, GasState& s) {
+  if (!model.gas.enabled) return;
+  const GasGrid g(model.gas);
+  const int nc = g.nCells();
+  s.voidFraction.assign(nc, 1.0);
+  s.voidFractionOld.assign(nc, 1.0);
+  s.pressure.assign(nc, model.gas.initialPressure);
+  s.density.assign(nc, model.gas.initialPressure * model.gas.densityPerPressure());
+  for (int d = 0; d < 3; ++d) {
+    s.velocity[d].assign(g.nFaces(d), 0.0);
+    s.boundaryPressure[d].assign(g.nFaces(d), 0.0);
+    s.beta[d].assign(g.nFaces(d), 0.0);
+    s.betaVelocity[d].assign(g.nFaces(d), 0.0);
+  }
+}
+
+void setHydrostaticGas(const Model& model, State& state) {
+  const GasModel& gas = model.gas;
+  if (!gas.enabled) return;
+  const GasGrid g(gas);
+  GasState& s = state.gas;
+  const double kappa = gas.densityPerPressure();
+  // discrete balance of step 1 with u = 0: p_{k+1} - p_k = DZ rho_f (g_z - a_z), rho_f = kappa (p_k + p_{k+1}) / 2
+  const double gz = model.gravity.z - boxMotionAt(model.vibration, state.time).a;
+  const double q = 0.5 * g.h[2] * kappa * gz;
+  const double ratio = (1 + q) / (1 - q);
+  for (int k = 0; k < g.n[2]; ++k)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) {
+        const int c = g.cell(i, j, k);
+        s.pressure[c] = gas.initialPressure * std::pow(ratio, k);
+        s.density[c] = kappa * s.pressure[c];
+      }
+  // ghost pressures: top and bottom continue the profile unless given; side faces take their row
+  for (int d = 0; d < 3; ++d) {
+    forEachFace(g, d, [&](std::array<int, 3> ijk, int f) {
+      if (faceKind(gas, d, ijk[d]) != FaceKind::Pressure) return;
+      const int side = ijk[d] == 0 ? 0 : 1;
+      const double given = gas.boundary[2 * d + side].pressure;
+      double p;
+      if (d == 2) p = gas.initialPressure * std::pow(ratio, side == 0 ? -1 : g.n[2]);
+      else p = gas.initialPressure * std::pow(ratio, ijk[2]);
+      s.boundaryPressure[d][f] = given > 0 ? given : p;
+    });
+  }
+  s.voidFractionOld = s.voidFraction;
+  s.initialMass = gasMass(model, state);
+}
+
+void solveGas(const Model& model, State& state, Workspace& work) {
+  const auto wallStart = std::chrono::steady_clock::now();
+  const GasModel& gas = model.gas;
+  const GasGrid g(gas);
+  GasState& s = state.gas;
+  GasWorkspace& w = work.gas;
+  const int nc = g.nCells();
+  const double DT = gas.timeStep, kappa = gas.densityPerPressure(), V = g.volume(), mu = gas.viscosity;
+  const bool twoD = gas.twoDimensional();
+  const double vNew = boxMotionAt(model.vibration, state.time).v;
+  const double vOld = boxMotionAt(model.vibration, state.time - DT).v;
+  const Vec3 bodyAcceleration = model.gravity - Vec3{0, 0, (vNew - vOld) / DT};
+
+  // old mass per volume and the divergence of the old velocity
+  w.massOld.resize(nc);
+  w.divergence.assign(nc, 0.0);
+  std::vector<double> eps(nc);
+  for (int c = 0; c < nc; ++c) {
+    w.massOld[c] = s.voidFractionOld[c] * s.density[c];
+    eps[c] = clampedVoidFraction(gas, s.voidFraction[c]);
+  }
+  for (int k = 0; k < g.n[2]; ++k)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) {
+        double div = 0;
+        for (int d = 0; d < 3; ++d) {
+          std::array<int, 3> lo{i, j, k}, hi{i, j, k};
+          hi[d] += 1;
+          div += (s.velocity[d][g.face(d, hi)] - s.velocity[d][g.face(d, lo)]) / g.h[d];
+        }
+        w.divergence[g.cell(i, j, k)] = div;
+      }
+
+  // 1. momentum: u_f = a_f - b_f (p_R - p_L) on solved faces, fixed velocities elsewhere
+  for (int d = 0; d < 3; ++d) {
+    w.a[d].assign(g.nFaces(d), 0.0);
+    w.b[d].assign(g.nFaces(d), 0.0);
+    w.faceDensity[d].assign(g.nFaces(d), 0.0);
+    const std::vector<double>& u = s.velocity[d];
+    forEachFace(g, d, [&](std::array<int, 3> ijk, int f) {
+      const FaceKind kind = faceKind(gas, d, ijk[d]);
+      const FaceCells fc = cellsOfFace(g, d, ijk);
+      if (kind == FaceKind::Wall) return;
+      if (kind == FaceKind::Inflow) {
+        const int c = fc.left >= 0 ? fc.left : fc.right;
+        const double U = gas.boundary[2 * d + (fc.left < 0 ? 0 : 1)].inflowVelocity;
+        w.a[d][f] = (fc.left < 0 ? U : -U) / eps[c];  // interstitial; eps u = superficial U
+        w.faceDensity[d][f] = eps[c];                  // times rho in the flux, see below
+        return;
+      }
+      const double ghostRho = kappa * s.boundaryPressure[d][f];
+      const double epsF = fc.left < 0 ? eps[fc.right] : fc.right < 0 ? eps[fc.left] : 0.5 * (eps[fc.left] + eps[fc.right]);
+      const double rhoF = 0.5 * ((fc.left < 0 ? ghostRho : s.density[fc.left]) + (fc.right < 0 ? ghostRho : s.density[fc.right]));
+      const double divL = fc.left < 0 ? w.divergence[fc.right] : w.divergence[fc.left];
+      const double divR = fc.right < 0 ? w.divergence[fc.left] : w.divergence[fc.right];
+      // explicit advection (first-order upwind) and viscous stress, eq. 2.28 with lambda_g = 0
+      double advection = 0, laplacian = 0;
+      for (int e = 0; e < 3; ++e) {
+        if (e == 1 && twoD) continue;
+        const double lo = e == d ? normalNeighbour(u, g, d, ijk, -1) : tangentialNeighbour(gas, u, g, d, ijk, e, -1);
+        const double hi = e == d ? normalNeighbour(u, g, d, ijk, +1) : tangentialNeighbour(gas, u, g, d, ijk, e, +1);
+        const double ue = e == d ? u[f] : interpolatedVelocity(s, g, d, ijk, e);
+        advection += ue * (ue > 0 ? (u[f] - lo) : (hi - u[f])) / g.h[e];
+        laplacian += (hi - 2 * u[f] + lo) / (g.h[e] * g.h[e]);
+      }
+      const double explicitTerms = epsF * (-rhoF * advection + mu * (laplacian + (divR - divL) / (3 * g.h[d])));
+      const double D = epsF * rhoF / DT + s.beta[d][f];
+      w.a[d][f] = (epsF * rhoF * u[f] / DT + explicitTerms + epsF * rhoF * bodyAcceleration[d] + s.betaVelocity[d][f]) / D;
+      w.b[d][f] = epsF / (g.h[d] * D);
+      w.faceDensity[d][f] = epsF;
+    });
+  }
+
+  // face velocity and mass flux rate [kg/s] for the pressure iterate p
+  auto faceFlux = [&](int d, const std::array<int, 3>& ijk, int f, const std::vector<double>& p, double& uOut) {
+    const FaceKind kind = faceKind(gas, d, ijk[d]);
+    uOut = 0;
+    if (kind == FaceKind::Wall) return 0.0;
+    const FaceCells fc = cellsOfFace(g, d, ijk);
+    if (kind == FaceKind::Inflow) {
+      const int c = fc.left >= 0 ? fc.left : fc.right;
+      uOut = w.a[d][f];
+      return g.area(d) * w.faceDensity[d][f] * kappa * p[c] * uOut;
+    }
+    const double pl = fc.left < 0 ? s.boundaryPressure[d][f] : p[fc.left];
+    const double pr = fc.right < 0 ? s.boundaryPressure[d][f] : p[fc.right];
+    uOut = w.a[d][f] - w.b[d][f] * (pr - pl);
+    return g.area(d) * w.faceDensity[d][f] * kappa * 0.5 * (pl + pr) * uOut;
+  };
+  auto computeDefect = [&](const std::vector<double>& p, std::vector<double>& def) {
+    def.assign(nc, 0.0);
+    for (int c = 0; c < nc; ++c) def[c] = eps[c] * kappa * p[c] - w.massOld[c];
+    for (int d = 0; d < 3; ++d) {
+      forEachFace(g, d, [&](std::array<int, 3> ijk, int f) {
+        double uf;
+        const double flux = faceFlux(d, ijk, f, p, uf) * DT / V;
+        const FaceCells fc = cellsOfFace(g, d, ijk);
+        if (fc.left >= 0) def[fc.left] += flux;
+        if (fc.right >= 0) def[fc.right] -= flux;
+      });
+    }
+  };
+
+  // 2. pressure iterations until eq. 2.38 holds in every cell
+  std::vector<double> p = s.pressure;
+  if (w.matrix.rows() != nc) {
+    w.matrix.resize(nc, nc);
+    w.patternAnalyzed = false;
+  }
+  int iteration = 0;
+  double maxDefect = 0;
+  for (;; ++iteration) {
+    computeDefect(p, w.defect);
+    maxDefect = 0;
+    for (int c = 0; c < nc; ++c) maxDefect = std::max(maxDefect, std::fabs(w.defect[c]) / (eps[c] * kappa * p[c]));
+    if (iteration > 0 && maxDefect < gas.massDefectTolerance) break;  // one solve at least: implicit in p
+    if (iteration >= gas.maxPressureIterations || !std::isfinite(maxDefect))
+      throw Instability("gas_pressure", "max mass defect " + std::to_string(maxDefect), state.time,
+                        "pressure iteration did not reach eq. 2.38 within " + std::to_string(iteration) + " iterations");
+    w.triplets.clear();
+    for (int c = 0; c < nc; ++c) w.triplets.emplace_back(c, c, eps[c] * kappa);
+    for (int d = 0; d < 3; ++d) {
+      forEachFace(g, d, [&](std::array<int, 3> ijk, int f) {
+        if (!faceSolved(faceKind(gas, d, ijk[d]))) return;
+        const FaceCells fc = cellsOfFace(g, d, ijk);
+        const double pl = fc.left < 0 ? s.boundaryPressure[d][f] : p[fc.left];
+        const double pr = fc.right < 0 ? s.boundaryPressure[d][f] : p[fc.right];
+        const double coef = DT / V * g.area(d) * w.faceDensity[d][f] * kappa * 0.5 * (pl + pr) * w.b[d][f];
+        if (fc.left >= 0) w.triplets.emplace_back(fc.left, fc.left, coef);
+        if (fc.right >= 0) w.triplets.emplace_back(fc.right, fc.right, coef);
+        if (fc.left >= 0 && fc.right >= 0) {
+          w.triplets.emplace_back(fc.left, fc.right, -coef);
+          w.triplets.emplace_back(fc.right, fc.left, -coef);
+        }
+      });
+    }
+    w.matrix.setFromTriplets(w.triplets.begin(), w.triplets.end());
+    if (!w.patternAnalyzed) {
+      w.solver.analyzePattern(w.matrix);
+      w.patternAnalyzed = true;
+    }
+    w.solver.factorize(w.matrix);
+    w.rhs = -Eigen::Map<const Eigen::VectorXd>(w.defect.data(), nc);
+    w.correction = w.solver.solve(w.rhs);
+    for (int c = 0; c < nc; ++c) p[c] += w.correction[c];
+  }
+
+  // 3. conservative update with the accepted fluxes; p from the equation of state
+  std::vector<double> massNew = w.massOld;
+  for (int d = 0; d < 3; ++d) {
+    std::vector<double>& u = s.velocity[d];
+    forEachFace(g, d, [&](std::array<int, 3> ijk, int f) {
+      double uf;
+      const double flux = faceFlux(d, ijk, f, p, uf) * DT / V;
+      u[f] = uf;
+      const FaceCells fc = cellsOfFace(g, d, ijk);
+      if (fc.left >= 0) massNew[fc.left] -= flux;
+      if (fc.right >= 0) massNew[fc.right] += flux;
+    });
+  }
+  for (int c = 0; c < nc; ++c) {
+    s.density[c] = massNew[c] / eps[c];
+    s.pressure[c] = s.density[c] / kappa;
+    if (!(s.density[c] > 0))
+      throw Instability("gas_density", "cell " + std::to_string(c), state.time, "gas density <= 0 or NaN");
+  }
+  s.voidFractionOld = eps;
+  s.pressureIterations = iteration;
+  s.maxMassDefect = maxDefect;
+  s.particleForceStale = true;
+  ++s.gasSteps;
+  w.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  w.cellUpdates += nc;
+}
+
+double gasMass(const Model& model, const State& state) {
+  if (!model.gas.enabled) return 0;
+  double m = 0;
+  for (size_t c = 0; c < state.gas.density.size(); ++c) m += state.gas.voidFractionOld[c] * state.gas.density[c];
+  return m * model.gas.cellVolume();
+}
+
+Vec3 labGasVelocity(const Model& model, const State& state, int cell) {
+  const GasGrid g(model.gas);
+  const int i = cell % g.n[0], j = (cell / g.n[0]) % g.n[1], k = cell / (g.n[0] * g.n[1]);
+  Vec3 u;
+  for (int d = 0; d < 3; ++d) {
+    std::array<int, 3> lo{i, j, k}, hi{i, j, k};
+    hi[d] += 1;
+    u[d] = 0.5 * (state.gas.velocity[d][g.face(d, lo)] + state.gas.velocity[d][g.face(d, hi)]);
+  }
+  u.z += boxMotionAt(model.vibration, state.time).v;
+  return u;
+}
+
+double labFaceVelocityZ(const Model& model, const State& state, int i, int j, int k) {
+  const GasGrid g(model.gas);
+  return state.gas.velocity[2][g.face(2, i, j, k)] + boxMotionAt(model.vibration, state.time).v;
+}
+
+GasStats gasStats(const Model& model, const State& state, const Workspace& work) {
+  GasStats st;
+  if (!model.gas.enabled) return st;
+  const GasGrid g(model.gas);
+  st.mass = gasMass(model, state);
+  st.relativeMassChange = state.gas.initialMass > 0 ? (st.mass - state.gas.initialMass) / state.gas.initialMass : 0;
+  st.pressureIterations = state.gas.pressureIterations;
+  st.maxMassDefect = state.gas.maxMassDefect;
+  double bottom = 0, top = 0;
+  for (int j = 0; j < g.n[1]; ++j)
+    for (int i = 0; i < g.n[0]; ++i) {
+      bottom += state.gas.pressure[g.cell(i, j, 0)];
+      top += state.gas.pressure[g.cell(i, j, g.n[2] - 1)];
+    }
+  st.bedPressureDrop = (bottom - top) / (g.n[0] * g.n[1]);
+  st.cellsPerSecond = work.gas.seconds > 0 ? work.gas.cellUpdates / work.gas.seconds : 0;
+  return st;
+}
+
+}  // namespace vibrobed::sim

@@ -1,0 +1,28 @@
+// Scratch buffers of the gas solver (rebuildable, STYLE.md §1): momentum coefficients of the
+// pressure-correction scheme and the sparse pressure system with its symbolic factorization.
+#pragma once
+#include <array>
+#include <vector>
+
+#include <Eigen/Sparse>
+
+namespace vibrobed::sim {
+
+struct GasWorkspace {
+  // u_f = a_f - b_f (p_R - p_L) on every solved face (faces normal to d), eq. 2.26 discretized
+  std::array<std::vector<double>, 3> a;  // [m/s]
+  std::array<std::vector<double>, 3> b;  // [m^2 s/kg]
+  std::array<std::vector<double>, 3> faceDensity;  // eps_f rho_f of the mass flux [kg/m^3]
+  std::vector<double> divergence;        // div u per cell [1/s]
+  std::vector<double> massOld;           // (eps rho)^n per cell [kg/m^3]
+  std::vector<double> defect;            // def_c of eq. 2.38 [kg/m^3]
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::SparseMatrix<double> matrix;    // d def / d p (symmetric positive definite)
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  Eigen::VectorXd rhs, correction;
+  bool patternAnalyzed = false;
+  double seconds = 0;                    // wall time in solveGas [s], for the cells/s figure
+  long long cellUpdates = 0;             // cells x gas steps done in `seconds`
+};
+
+}  // namespace vibrobed::sim

@@ -1,0 +1,383 @@
+// Gas verification cases of thesis appendix B / §2.4 and VALIDATION.md §2-3, in the box frame.
+#include "sim/verification/gas_cases.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <memory>
+
+#include "sim/coupling/drag.h"
+#include "sim/coupling/drag_closures.h"
+#include "sim/coupling/void_fraction.h"
+#include "sim/gas/compile_gas.h"
+#include "sim/gas/flow_solver.h"
+#include "sim/gas/grid.h"
+#include "sim/model.h"
+#include "sim/state.h"
+#include "sim/workspace.h"
+
+namespace vibrobed::sim {
+
+namespace {
+
+constexpr double kAtm = 101325;
+constexpr double kAmplitude = 9.0e-4, kFrequency = 55;  // thesis §2.4.1
+const Vec3 kColumn{8.25e-3, 6.5e-4, 8.25e-3};           // 25 x 1 x 25 cells of 3.3e-4 x 6.5e-4 x 3.3e-4 m
+
+std::string fmt(const char* format, double v) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+struct GasCase {
+  Model model;
+  State state;
+  Workspace work;
+};
+
+std::unique_ptr<GasCase> makeCase(const std::string& gasToml, const Vec3& box, double amplitude, double frequency,
+                                  const Vec3& gravity, const std::function<void(State&)>& addParticles = {}) {
+  auto c = std::make_unique<GasCase>();
+  c->model.box.size = box;
+  c->model.vibration.amplitude = amplitude;
+  c->model.vibration.frequency = frequency;
+  c->model.gravity = gravity;
+  const Scene scene = parseScene("[gas]\n" + gasToml);
+  SceneReader reader(scene);
+  compileGas(reader, c->model);
+  reader.checkAllKeysUsed();
+  if (addParticles) addParticles(c->state);
+  initGasState(c->model, c->state);
+  return c;
+}
+
+void addParticle(State& s, const Vec3& x, double radius, double invMass) {
+  s.position.push_back(x);
+  s.velocity.push_back({});
+  s.force.push_back({});
+  s.radius.push_back(radius);
+  s.invMass.push_back(invMass);
+  ++s.nParticles;
+}
+
+// fraction of samples within 2 % of the analytic value, counting those above 5 % of the amplitude
+struct SampleCounter {
+  long long samples = 0, good = 0;
+  double maxError = 0;
+  void add(double measured, double analytic, double amplitude) {
+    if (std::fabs(analytic) <= 0.05 * amplitude) return;
+    const double err = std::fabs(measured - analytic) / std::fabs(analytic);
+    ++samples;
+    good += err <= 0.02;
+    maxError = std::max(maxError, err);
+  }
+  double fraction() const { return samples ? double(good) / samples : 0; }
+};
+
+// shared by G1 and G3: lab-frame u_z on every interior z face, dp/dz on every z face, over `periods`
+CaseResult runVibratedColumn(CaseResult r, GasCase& c, double inflow, double periods) {
+  const GasModel& gas = c.model.gas;
+  const GasGrid g(gas);
+  const double DT = gas.timeStep, Aw = kAmplitude * c.model.vibration.omega();
+  const double gz = c.model.gravity.z, aMax = kAmplitude * std::pow(c.model.vibration.omega(), 2);
+  const long long steps = std::llround(periods / kFrequency / DT);
+  const int ic = g.n[0] / 2, kl = 1, kc = g.n[2] / 2, ku = g.n[2] - 1;
+  SampleCounter uz, dpdz;
+  double dpMin = 1e300, dpMax = -1e300;
+  r.csvHeader = "time_s,uz_analytic_m_s,uz_centre_m_s,dpdz_analytic_Pa_m,dpdz_lower_Pa_m,dpdz_centre_Pa_m,dpdz_upper_Pa_m";
+  auto dp = [&](int i, int k) {  // on the z face between cells k-1 and k, at t - DT/2 (see below)
+    return (c.state.gas.pressure[g.cell(i, 0, k)] - c.state.gas.pressure[g.cell(i, 0, k - 1)]) / g.h[2];
+  };
+  auto rhoFace = [&](int i, int k) {
+    return 0.5 * (c.state.gas.density[g.cell(i, 0, k)] + c.state.gas.density[g.cell(i, 0, k - 1)]);
+  };
+  for (long long s = 1; s <= steps; ++s) {
+    c.state.time += DT;
+    solveGas(c.model, c.state, c.work);
+    const double t = c.state.time;
+    const double ua = boxMotionAt(c.model.vibration, t).v + inflow;  // eq. 2.23 / 2.47
+    // the backward-Euler pressure balances the mean body force over the step: time level t - DT/2
+    const double aMid = boxMotionAt(c.model.vibration, t - 0.5 * DT).a;
+    for (int k = 1; k < g.n[2]; ++k)
+      for (int i = 0; i < g.n[0]; ++i) {
+        uz.add(labFaceVelocityZ(c.model, c.state, i, 0, k), ua, Aw);
+        dpdz.add(dp(i, k), rhoFace(i, k) * (gz - aMid), rhoFace(i, k) * (std::fabs(gz) + aMax));
+      }
+    dpMin = std::min(dpMin, dp(ic, kc));
+    dpMax = std::max(dpMax, dp(ic, kc));
+    char row[256];
+    std::snprintf(row, sizeof row, "%.7e,%.7e,%.7e,%.7e,%.7e,%.7e,%.7e", t, ua, labFaceVelocityZ(c.model, c.state, ic, 0, kc),
+                  rhoFace(ic, kc) * (gz - aMid), dp(ic, kl), dp(ic, kc), dp(ic, ku));
+    r.csvRows.push_back(row);
+  }
+  r.pass = uz.fraction() >= 0.98 && dpdz.fraction() >= 0.98;
+  r.measured = fmt("%.2f%%", 100 * uz.fraction()) + " u_z, " + fmt("%.2f%%", 100 * dpdz.fraction()) + " dp/dz within 2%";
+  r.target = ">=98% each";
+  r.details.push_back("u_z samples " + std::to_string(uz.samples) + ", max rel error " + fmt("%.3e", uz.maxError));
+  r.details.push_back("dp/dz samples " + std::to_string(dpdz.samples) + ", max rel error " + fmt("%.3e", dpdz.maxError));
+  const double rho0 = c.state.gas.density[g.cell(ic, 0, kc)];
+  r.details.push_back("centre dp/dz range [" + fmt("%.2f", dpMin) + ", " + fmt("%.2f", dpMax) + "] Pa/m, analytic [" +
+                      fmt("%.2f", rho0 * (gz - aMax)) + ", " + fmt("%.2f", rho0 * (gz + aMax)) + "] Pa/m");
+  r.details.push_back("pressure iterations in the last step " + std::to_string(c.state.gas.pressureIterations) +
+                      ", max |def/(eps rho)| " + fmt("%.2e", c.state.gas.maxMassDefect));
+  return r;
+}
+
+std::string columnToml(double pressure, double viscosity, double timeStep) {
+  return "pressure = " + fmt("%.17g", pressure) + "\nviscosity = " + fmt("%.17g", viscosity) +
+         "\ntemperature = 293.15\nmolar_mass = 28.8e-3\ncells = [25, 1, 25]\ntime_step = " + fmt("%.17g", timeStep) + "\n";
+}
+
+}  // namespace
+
+CaseResult verifyClosedColumn(const std::string& name, double pressureAtm, double viscosity, double timeStep,
+                              double periods) {
+  auto c = makeCase(columnToml(pressureAtm * kAtm, viscosity, timeStep), kColumn, kAmplitude, kFrequency, {0, 0, -9.81});
+  CaseResult r;
+  r.name = name;
+  r.details.push_back(fmt("p = %g atm", pressureAtm) + fmt(", mu = %g Pa s", viscosity) + fmt(", DT = %g s", timeStep) +
+                      fmt(", %g periods", periods));
+  return runVibratedColumn(r, *c, 0.0, periods);
+}
+
+CaseResult verifyFluidizedColumn(double periods) {
+  auto c = makeCase(columnToml(kAtm, 1.8e-5, 2.5e-5) +
+                        "boundary.bottom = \"inflow\"\nboundary.bottom_velocity = 0.20\nboundary.top = \"pressure\"\n",
+                    kColumn, kAmplitude, kFrequency, {0, 0, -9.81});
+  for (double& u : c->state.gas.velocity[2]) u = 0.20;  // established inflow at t = 0
+  CaseResult r;
+  r.name = "G3";
+  r.details.push_back("inflow 0.20 m/s at the bottom, prescribed pressure at the top");
+  return runVibratedColumn(r, *c, 0.20, periods);
+}
+
+CaseResult verifyOpenColumn(double periods) {
+  auto c = makeCase(columnToml(kAtm, 1.8e-5, 2.5e-5) + "boundary.bottom = \"pressure\"\nboundary.top = \"pressure\"\n",
+                    kColumn, kAmplitude, kFrequency, {0, 0, 0});
+  const GasGrid g(c->model.gas);
+  // gas at rest in the lab: box-frame velocity -v_box(0)
+  for (double& u : c->state.gas.velocity[2]) u = -boxMotionAt(c->model.vibration, 0).v;
+  const long long steps = std::llround(periods / kFrequency / c->model.gas.timeStep);
+  double maxU = 0, maxGrad = 0;
+  for (long long s = 0; s < steps; ++s) {
+    c->state.time += c->model.gas.timeStep;
+    solveGas(c->model, c->state, c->work);
+    for (int k = 0; k <= g.n[2]; ++k)
+      for (int i = 0; i < g.n[0]; ++i) maxU = std::max(maxU, std::fabs(labFaceVelocityZ(c->model, c->state, i, 0, k)));
+    for (double u : c->state.gas.velocity[0]) maxU = std::max(maxU, std::fabs(u));
+    for (int k = 1; k < g.n[2]; ++k)
+      for (int i = 0; i < g.n[0]; ++i)
+        maxGrad = std::max(maxGrad, std::fabs(c->state.gas.pressure[g.cell(i, 0, k)] - c->state.gas.pressure[g.cell(i, 0, k - 1)]) / g.h[2]);
+  }
+  CaseResult r;
+  r.name = "G2";
+  r.pass = maxU < 1e-6 && maxGrad < 1e-3;
+  r.measured = fmt("max|u|=%.2e m/s", maxU) + fmt(" max|dp/dz|=%.2e Pa/m", maxGrad);
+  r.target = "<1e-6 m/s, <1e-3 Pa/m";
+  r.details.push_back(fmt("pressure top and bottom, g = 0, lab-frame gas at rest at t = 0, %g periods", periods));
+  r.csvHeader = "max_abs_u_m_s,max_abs_dpdz_Pa_m";
+  r.csvRows.push_back(fmt("%.6e", maxU) + "," + fmt("%.6e", maxGrad));
+  return r;
+}
+
+CaseResult verifyMassConservation(double seconds) {
+  auto c = makeCase(columnToml(kAtm, 1.8e-5, 2.5e-5), kColumn, kAmplitude, kFrequency, {0, 0, -9.81});
+  const double DT = c->model.gas.timeStep, m0 = gasMass(c->model, c->state);
+  const long long steps = std::llround(seconds / DT), every = std::max(1LL, std::llround(0.01 / DT));
+  CaseResult r;
+  r.name = "G4";
+  r.csvHeader = "time_s,relative_mass_change";
+  double maxChange = 0;
+  for (long long s = 1; s <= steps; ++s) {
+    c->state.time += DT;
+    solveGas(c->model, c->state, c->work);
+    const double change = std::fabs(gasMass(c->model, c->state) - m0) / m0;
+    maxChange = std::max(maxChange, change);
+    if (s % every == 0) r.csvRows.push_back(fmt("%.6f", c->state.time) + "," + fmt("%.6e", change));
+  }
+  r.pass = maxChange < 1e-12;
+  r.measured = fmt("%.3e", maxChange);
+  r.target = "<1e-12";
+  r.details.push_back(fmt("closed vibrated column, %g s simulated", seconds) +
+                      fmt(", gas cells/s %.3e", gasStats(c->model, c->state, c->work).cellsPerSecond));
+  return r;
+}
+
+CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps) {
+  constexpr double d = 1e-3, h = 8e-3, U = 1.0, mu = 1.8e-5;
+  const double epsBed = 1 - M_PI / 6;  // simple cubic lattice
+  CaseResult r;
+  r.name = "P1";
+  r.target = "within 0.3% of Ergun at the local density";
+  r.csvHeader = "shift_percent,face_k,fully_inside,dpdz_Pa_m,dpdz_ergun_Pa_m,relative_error";
+  double worst = 0;
+  int checked = 0;
+  for (double shift : shifts) {
+    const double z0 = shift * h;
+    auto lattice = [&](State& s) {
+      for (int k = 0; k < 96; ++k)
+        for (int b = 0; b < 4; ++b)
+          for (int a = 0; a < 8 * columns; ++a) addParticle(s, {(a + 0.5) * d, (b + 0.5) * d, z0 + (k + 0.5) * d}, 0.5 * d, 0);
+    };
+    auto c = makeCase("pressure = 101325\ntemperature = 300\nviscosity = 1.8e-5\ncells = [" + std::to_string(columns) +
+                          ", 1, 25]\ntime_step = 2.5e-5\nboundary.bottom = \"inflow\"\nboundary.bottom_velocity = 1.0\n"
+                          "boundary.top = \"pressure\"\n",
+                      {columns * h, 4e-3, 0.2}, 0, 0, {0, 0, 0}, lattice);
+    const GasGrid g(c->model.gas);
+    GasState& s = c->state.gas;
+    for (int k = 0; k <= g.n[2]; ++k)
+      for (int i = 0; i < g.n[0]; ++i) {
+        const int below = std::max(k - 1, 0), above = std::min(k, g.n[2] - 1);
+        const double epsF = 0.5 * (s.voidFraction[g.cell(i, 0, below)] + s.voidFraction[g.cell(i, 0, above)]);
+        s.velocity[2][g.face(2, i, 0, k)] = U / epsF;
+      }
+    std::vector<double> previous = s.pressure;
+    int steps = 0;
+    for (; steps < maxSteps; ++steps) {
+      computeVoidFraction(c->model, c->state, c->work);
+      c->state.time += c->model.gas.timeStep;
+      solveGas(c->model, c->state, c->work);
+      double change = 0;
+      for (int cc = 0; cc < g.nCells(); ++cc) change = std::max(change, std::fabs(s.pressure[cc] - previous[cc]));
+      previous = s.pressure;
+      if (steps > 20 && change < 1e-9) break;
+    }
+    double shiftWorst = 0;
+    for (int k = 1; k < g.n[2]; ++k) {
+      const int i = g.n[0] / 2;
+      const bool inside = (k - 1) * h >= z0 - 1e-12 && (k + 1) * h <= z0 + 96 * d + 1e-12;
+      const double dp = (s.pressure[g.cell(i, 0, k)] - s.pressure[g.cell(i, 0, k - 1)]) / h;
+      const double rho = 0.5 * (s.density[g.cell(i, 0, k)] + s.density[g.cell(i, 0, k - 1)]);
+      const double epsF = 0.5 * (s.voidFraction[g.cell(i, 0, k)] + s.voidFraction[g.cell(i, 0, k - 1)]);
+      const double Us = epsF * s.velocity[2][g.face(2, i, 0, k)];  // local superficial velocity
+      const double e3 = epsBed * epsBed * epsBed, phi = 1 - epsBed;
+      const double ergun = -(150 * mu * phi * phi * Us / (e3 * d * d) + 1.75 * rho * phi * Us * Us / (e3 * d));
+      const double err = inside ? std::fabs(dp - ergun) / std::fabs(ergun) : 0;
+      if (inside) {
+        shiftWorst = std::max(shiftWorst, err);
+        ++checked;
+      }
+      if (k <= 14) {
+        char row[160];
+        std::snprintf(row, sizeof row, "%.1f,%d,%d,%.3f,%.3f,%.3e", 100 * shift, k, inside ? 1 : 0, dp, ergun,
+                      inside ? std::fabs(dp - ergun) / std::fabs(ergun) : 0.0);
+        r.csvRows.push_back(row);
+      }
+      if (inside && k <= 4)
+        r.details.push_back(fmt("shift %5.1f%%", 100 * shift) + " face " + std::to_string(k) + fmt(": %.1f", dp) +
+                            fmt(" Pa/m vs Ergun %.1f", ergun));
+    }
+    r.details.push_back(fmt("shift %5.1f%%", 100 * shift) + ": " + std::to_string(steps) +
+                        fmt(" steps, worst rel error %.3e", shiftWorst));
+    worst = std::max(worst, shiftWorst);
+  }
+  r.pass = checked > 0 && worst <= 3e-3;
+  r.measured = fmt("%.3f%%", 100 * worst);
+  return r;
+}
+
+CaseResult verifyTerminalVelocity(const std::string& name, double density, double diameter, double seconds) {
+  const double R = 0.5 * diameter, mass = density * 4.0 / 3.0 * M_PI * R * R * R;
+  auto c = makeCase("pressure = 101325\ntemperature = 293.15\nviscosity = 1.8e-5\ncells = [1, 1, 2]\ntime_step = 2.5e-5\n",
+                    {2e-2, 2e-2, 4e-2}, 0, 0, {0, 0, -9.81},
+                    [&](State& s) { addParticle(s, {1e-2, 1e-2, 1e-2}, R, 1 / mass); });
+  const GasModel& gas = c->model.gas;
+  const int sub = 10;
+  const double dt = gas.timeStep / sub;
+  const long long steps = std::llround(seconds / gas.timeStep);
+  State& s = c->state;
+  for (long long n = 0; n < steps; ++n) {
+    for (int k = 0; k < sub; ++k) {
+      s.force[0] = mass * c->model.gravity;
+      addDragForces(c->model, s, c->work);
+      s.velocity[0] += dt * s.invMass[0] * s.force[0];  // position held: the sphere stays in its cell
+    }
+    s.time += gas.timeStep;
+    computeVoidFraction(c->model, s, c->work);
+    solveGas(c->model, s, c->work);
+  }
+  // force balance at eps -> 1: m g (1 - rho_g / rho_s) = 6 pi mu R v F(Re(v), 1)
+  const double rhoG = s.gas.density[0], mu = gas.viscosity, weight = mass * 9.81 * (1 - rhoG / density);
+  double lo = 0, hi = 100;
+  for (int it = 0; it < 200; ++it) {
+    const double v = 0.5 * (lo + hi), Re = 2 * R * rhoG * v / mu;
+    (6 * M_PI * mu * R * v * dragFactor(gas.closure, Re, 1.0) > weight ? hi : lo) = v;
+  }
+  const double root = 0.5 * (lo + hi), measured = -s.velocity[0].z;
+  CaseResult r;
+  r.name = name;
+  const double err = std::fabs(measured - root) / root;
+  r.pass = err <= 5e-3;
+  r.measured = fmt("%.6f m/s", measured);
+  r.target = fmt("%.6f m/s", root) + " +-0.5%";
+  r.details.push_back(fmt("rho_s = %g kg/m^3", density) + fmt(", d = %g m", diameter) + fmt(", %g s simulated", seconds) +
+                      fmt(", rel error %.3e", err));
+  r.csvHeader = "density_kg_m3,diameter_m,measured_m_s,root_m_s,relative_error";
+  r.csvRows.push_back(fmt("%g", density) + "," + fmt("%g", diameter) + "," + fmt("%.8e", measured) + "," +
+                      fmt("%.8e", root) + "," + fmt("%.3e", err));
+  return r;
+}
+
+CaseResult verifyClosures() {
+  // (eps, Re, eq. 2.12, eq. 2.13) evaluated in 30-digit arithmetic (mpmath) from the same doubles
+  static const double table[10][4] = {
+      {0.4, 0.1, 12.524305555555554399, 15.13839082585570247},
+      {0.45, 1.0, 10.401234567901234106, 12.424233720093433422},
+      {0.476, 65.0, 22.449813258636789427, 22.01508098083577686},
+      {0.6, 10.0, 7.1759259259259264999, 8.0785549452547636537},
+      {0.7, 250.0, 38.293650793650796609, 24.964352834046128063},
+      {0.79, 0.01, 2.2164205344585086676, 3.4902064122940968977},
+      {0.81, 0.5, 1.9107463946753947438, 3.2413337453542246226},
+      {0.9, 5.0, 1.9212363294692069988, 2.5468746918987763413},
+      {0.95, 100.0, 5.2111897008473558664, 6.5378084283719708561},
+      {0.999, 1000.0, 18.310488606341841532, 30.944840679991951126},
+  };
+  CaseResult r;
+  r.name = "P4";
+  r.csvHeader = "eps,Re,ergun_wen_yu,reference,beetstra,reference";
+  double worst = 0;
+  for (const auto& row : table) {
+    const double e = ergunWenYu(row[1], row[0]), b = beetstra(row[1], row[0]);
+    worst = std::max({worst, std::fabs(e - row[2]) / row[2], std::fabs(b - row[3]) / row[3]});
+    char line[200];
+    std::snprintf(line, sizeof line, "%.4g,%.4g,%.17g,%.17g,%.17g,%.17g", row[0], row[1], e, row[2], b, row[3]);
+    r.csvRows.push_back(line);
+  }
+  r.pass = worst <= 1e-12;
+  r.measured = fmt("max rel error %.2e", worst);
+  r.target = "<=1e-12";
+  r.details.push_back("10 (eps, Re) points for eq. 2.12 and eq. 2.13");
+  return r;
+}
+
+std::vector<std::string> verifyCaseNames() { return {"G1", "G2", "G3", "G4", "P1", "P2", "P4"}; }
+
+std::vector<CaseResult> runVerifyCase(const std::string& name) {
+  std::vector<CaseResult> out;
+  const std::vector<double> shifts = {0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875};
+  if (name == "G1") {
+    out.push_back(verifyClosedColumn("G1", 1.0, 1.8e-5, 2.5e-5, 2));
+    out.push_back(verifyClosedColumn("G1-0.01atm", 0.01, 1.8e-5, 5e-6, 2));
+    out.push_back(verifyClosedColumn("G1-100atm", 100, 1.8e-5, 2.5e-5, 2));
+    out.push_back(verifyClosedColumn("G1-mu100", 1.0, 1.8e-3, 5e-6, 2));
+  } else if (name == "G2") {
+    out.push_back(verifyOpenColumn(2));
+  } else if (name == "G3") {
+    out.push_back(verifyFluidizedColumn(2));
+  } else if (name == "G4") {
+    out.push_back(verifyMassConservation(7.0));
+  } else if (name == "P1") {
+    out.push_back(verifyPackedBed(8, shifts, 4000));
+  } else if (name == "P2") {
+    out.push_back(verifyTerminalVelocity("P2-glass-110um", 2525, 110e-6, 1.0));
+    out.push_back(verifyTerminalVelocity("P2-bronze-110um", 8900, 110e-6, 3.0));
+    out.push_back(verifyTerminalVelocity("P2-glass-1mm", 2525, 1e-3, 6.0));
+  } else if (name == "P4") {
+    out.push_back(verifyClosures());
+  }
+  return out;
+}
+
+}  // namespace vibrobed::sim

@@ -1,0 +1,34 @@
+// Verification cases of VALIDATION.md §2-3 (thesis appendix B, §2.4.1-2.4.2): G1-G4 empty
+// columns, P1 packed bed, P2 terminal velocity, P4 closures. Shared by tests and `vibrobed verify`.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace vibrobed::sim {
+
+struct CaseResult {
+  std::string name;                  // "G1", "G1-0.01atm", ...
+  bool pass = false;
+  std::string measured, target;      // printed as measured=... target=...
+  std::vector<std::string> details;  // indented lines under the verdict
+  std::string csvHeader;             // first CSV line
+  std::vector<std::string> csvRows;  // time series / table rows
+};
+
+// G1: closed vibrated empty column (25 x 1 x 25 cells, A = 0.9 mm, f = 55 Hz).
+CaseResult verifyClosedColumn(const std::string& name, double pressureAtm, double viscosity, double timeStep,
+                              double periods);
+CaseResult verifyOpenColumn(double periods);          // G2: pressure top and bottom, g = 0
+CaseResult verifyFluidizedColumn(double periods);     // G3: inflow 0.20 m/s bottom, pressure top
+CaseResult verifyMassConservation(double seconds);    // G4
+// P1: packed simple-cubic bed, d = 1 mm, 1 m/s; `columns` of the 8 cell columns (8 = thesis size).
+CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps);
+// P2: single sphere settling in still air (position held, velocity integrated).
+CaseResult verifyTerminalVelocity(const std::string& name, double density, double diameter, double seconds);
+CaseResult verifyClosures();                          // P4
+
+// every case by name at the thesis sizes ("all" runs them in this order)
+std::vector<std::string> verifyCaseNames();
+std::vector<CaseResult> runVerifyCase(const std::string& name);
+
+}  // namespace vibrobed::sim
