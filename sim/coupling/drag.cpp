@@ -2,11 +2,14 @@
 //
 // Design note (momentum conservation with stiff coupling):
 //  * weights: a particle's cell weights w_ic (void_fraction.cpp) go to the two faces normal to
-//    d of each cell, 1/2 each (eq. 2.43); a face with a fixed velocity (wall, inflow) passes its
-//    half to the cell's other face. The particle sees u_i = sum_f W_if u_f and grad p the same way.
+//    d of each cell, 1/2 each (eq. 2.43): W_if; U_if = W_if eps_f / eps_c (see forEachFaceWeight).
+//    The particle sees u_i = sum_f U_if u_f, the gas takes beta_f = sum_i U_if c'_i / V and
+//    betaVelocity_f = sum_i W_if c'_i v_i / V, so the two sides match term by term. On a face with
+//    a fixed velocity (wall, inflow) that part of the reaction is taken by the wall, as the gas
+//    velocity there is prescribed. Away from such faces the exchange is exact (below).
 //  * once per DT (mapDragToGrid, before solveGas): c_i = 6 pi mu R F(Re, eps) (eq. 2.11) and the
 //    backward-Euler factor c'_i = c_i / (1 + DT c_i / m_i), held for the DT. The gas treats
-//    beta_f = sum_i W_if c'_i / V implicitly, so a stiff beta (small particles) cannot make the
+//    beta_f = sum_i U_if c'_i / V implicitly, so a stiff beta (small particles) cannot make the
 //    gas step unstable.
 //  * after solveGas (first addDragForces of the next DT): F_i = c'_i (u_i' - v_i) with the new
 //    gas velocity and the same v_i and weights, held over the DT's sub-steps. Sum_i F_i DT then
@@ -47,25 +50,33 @@ void forEachCellWeight(const GasGrid& g, const ParticleWeights& pw, F&& f) {
         f(std::array<int, 3>{wx.first + a, wy.first + b, wz.first + c}, wx.w[a] * wy.w[b] * wz.w[c]);
 }
 
-// f(face, W, solved) for the faces normal to d (the design note's W_if)
+double clampedEps(const GasModel& gas, double eps) { return std::fmax(eps, gas.minVoidFraction); }
+
+// eps on a face as solveGas uses it: mean of the two cells, the interior cell's on the box boundary
+double faceVoidFraction(const GasModel& gas, const GasGrid& g, const GasState& s, int d, std::array<int, 3> ijk) {
+  const int id = ijk[d];
+  auto lo = ijk;
+  lo[d] = id - 1;
+  if (id == 0) return clampedEps(gas, s.voidFraction[g.cell(ijk)]);
+  if (id == g.n[d]) return clampedEps(gas, s.voidFraction[g.cell(lo)]);
+  return 0.5 * (clampedEps(gas, s.voidFraction[g.cell(lo)]) + clampedEps(gas, s.voidFraction[g.cell(ijk)]));
+}
+
+// f(face, W, U, solved) for the faces normal to d: half of each cell weight w_ic to each of its
+// two faces (eq. 2.43) for the particle velocity part (W), and the same half scaled by
+// eps_face / eps_cell for the gas velocity part (U): the particle sees the cell's interstitial
+// velocity (mean superficial velocity of the two faces over eps_cell), which stays right in a
+// cell next to a jump in eps. `solved` is false for fixed-velocity faces (wall, inflow).
 template <class F>
-void forEachFaceWeight(const GasModel& gas, const GasGrid& g, const ParticleWeights& pw, int d, F&& f) {
+void forEachFaceWeight(const GasModel& gas, const GasGrid& g, const GasState& s, const ParticleWeights& pw, int d,
+                       F&& f) {
   forEachCellWeight(g, pw, [&](std::array<int, 3> ijk, double w) {
     auto hi = ijk;
     hi[d] += 1;
-    const int fl = g.face(d, ijk), fh = g.face(d, hi);
-    const bool sl = faceSolved(faceKind(gas, d, ijk[d])), sh = faceSolved(faceKind(gas, d, hi[d]));
-    if (sl && sh) {
-      f(fl, 0.5 * w, true);
-      f(fh, 0.5 * w, true);
-    } else if (sl) {
-      f(fl, w, true);
-    } else if (sh) {
-      f(fh, w, true);
-    } else {
-      f(fl, 0.5 * w, false);
-      f(fh, 0.5 * w, false);
-    }
+    const double epsCell = clampedEps(gas, s.voidFraction[g.cell(ijk)]);
+    const double Wl = 0.5 * w, Wh = 0.5 * w;
+    f(g.face(d, ijk), Wl, Wl * faceVoidFraction(gas, g, s, d, ijk) / epsCell, faceSolved(faceKind(gas, d, ijk[d])));
+    f(g.face(d, hi), Wh, Wh * faceVoidFraction(gas, g, s, d, hi) / epsCell, faceSolved(faceKind(gas, d, hi[d])));
   });
 }
 
@@ -73,18 +84,15 @@ Vec3 gasVelocityAt(const GasModel& gas, const GasGrid& g, const GasState& s, con
   Vec3 u;
   for (int d = 0; d < 3; ++d) {
     double sum = 0;
-    forEachFaceWeight(gas, g, pw, d, [&](int f, double W, bool) { sum += W * s.velocity[d][f]; });
+    forEachFaceWeight(gas, g, s, pw, d, [&](int f, double, double U, bool) { sum += U * s.velocity[d][f]; });
     u[d] = sum;
   }
   return u;
 }
 
-// grad p on the solved faces (ghost pressure behind Pressure faces), zero elsewhere
-double faceGradient(const GasModel& gas, const GasGrid& g, const GasState& s, int d, int f) {
-  const auto e = g.faceExtent(d);
-  std::array<int, 3> ijk{f % e[0], (f / e[0]) % e[1], f / (e[0] * e[1])};
-  const FaceKind kind = faceKind(gas, d, ijk[d]);
-  if (!faceSolved(kind)) return 0;
+// dp/dx_d on a solved face (ghost pressure behind Pressure faces)
+double faceGradient(const GasGrid& g, const GasState& s, int d, std::array<int, 3> ijk) {
+  const int f = g.face(d, ijk);
   double pl, pr;
   if (ijk[d] == 0) {
     pl = s.boundaryPressure[d][f];
@@ -95,6 +103,24 @@ double faceGradient(const GasModel& gas, const GasGrid& g, const GasState& s, in
   }
   pr = ijk[d] == g.n[d] ? s.boundaryPressure[d][f] : s.pressure[g.cell(ijk)];
   return (pr - pl) / g.h[d];
+}
+
+// grad p at a particle: per covered cell the mean of its two face gradients, a fixed face
+// taking the value of the cell's other face (buoyancy stays whole next to a wall)
+Vec3 pressureGradientAt(const GasModel& gas, const GasGrid& g, const GasState& s, const ParticleWeights& pw) {
+  Vec3 grad;
+  forEachCellWeight(g, pw, [&](std::array<int, 3> ijk, double w) {
+    for (int d = 0; d < 3; ++d) {
+      auto hi = ijk;
+      hi[d] += 1;
+      const bool sl = faceSolved(faceKind(gas, d, ijk[d])), sh = faceSolved(faceKind(gas, d, hi[d]));
+      if (!sl && !sh) continue;
+      const double gl = sl ? faceGradient(g, s, d, ijk) : faceGradient(g, s, d, hi);
+      const double gh = sh ? faceGradient(g, s, d, hi) : gl;
+      grad[d] += w * 0.5 * (gl + gh);
+    }
+  });
+  return grad;
 }
 
 }  // namespace
@@ -130,9 +156,9 @@ void mapDragToGrid(const Model& model, State& state) {
     s.couplingPosition[p] = state.position[p];
     s.couplingVelocity[p] = v;
     for (int d = 0; d < 3; ++d) {
-      forEachFaceWeight(gas, g, pw, d, [&](int f, double W, bool solved) {
+      forEachFaceWeight(gas, g, s, pw, d, [&](int f, double W, double U, bool solved) {
         if (!solved) return;
-        s.beta[d][f] += W * cHeld / V;
+        s.beta[d][f] += U * cHeld / V;
         s.betaVelocity[d][f] += W * cHeld * v[d] / V;
       });
     }
@@ -153,12 +179,7 @@ void addDragForces(const Model& model, State& state, Workspace& work) {
       const double R = state.radius[p];
       const ParticleWeights pw = weightsAt(g, s.couplingPosition[p], R);
       const Vec3 u = gasVelocityAt(gas, g, s, pw);
-      Vec3 gradP;
-      for (int d = 0; d < 3; ++d) {
-        double sum = 0;
-        forEachFaceWeight(gas, g, pw, d, [&](int f, double W, bool) { sum += W * faceGradient(gas, g, s, d, f); });
-        gradP[d] = sum;
-      }
+      const Vec3 gradP = pressureGradientAt(gas, g, s, pw);
       const Vec3 drag = s.dragCoefficient[p] * (u - s.couplingVelocity[p]);  // eq. 2.11, held over DT
       s.particleDrag[p] = drag;
       s.particleForce[p] = drag - (4.0 / 3.0 * M_PI * R * R * R) * gradP;

@@ -205,13 +205,13 @@ CaseResult verifyMassConservation(double seconds) {
   return r;
 }
 
-CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps) {
+CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells) {
   constexpr double d = 1e-3, h = 8e-3, U = 1.0, mu = 1.8e-5;
   const double epsBed = 1 - M_PI / 6;  // simple cubic lattice
   CaseResult r;
   r.name = "P1";
   r.target = "within 0.3% of Ergun at the local density";
-  r.csvHeader = "shift_percent,face_k,fully_inside,dpdz_Pa_m,dpdz_ergun_Pa_m,relative_error";
+  r.csvHeader = "shift_percent,face_k,fully_inside,dpdz_Pa_m,dpdz_ergun_plus_convection_Pa_m,relative_error";
   double worst = 0;
   int checked = 0;
   for (double shift : shifts) {
@@ -223,7 +223,7 @@ CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int m
     };
     auto c = makeCase("pressure = 101325\ntemperature = 300\nviscosity = 1.8e-5\ncells = [" + std::to_string(columns) +
                           ", 1, 25]\ntime_step = 2.5e-5\nboundary.bottom = \"inflow\"\nboundary.bottom_velocity = 1.0\n"
-                          "boundary.top = \"pressure\"\n",
+                          "boundary.top = \"pressure\"\nboundary.top_pressure = 101325\n",
                       {columns * h, 4e-3, 0.2}, 0, 0, {0, 0, 0}, lattice);
     const GasGrid g(c->model.gas);
     GasState& s = c->state.gas;
@@ -247,13 +247,18 @@ CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int m
     double shiftWorst = 0;
     for (int k = 1; k < g.n[2]; ++k) {
       const int i = g.n[0] / 2;
-      const bool inside = (k - 1) * h >= z0 - 1e-12 && (k + 1) * h <= z0 + 96 * d + 1e-12;
+      const bool inside = (k - 1 - guardCells) * h >= z0 - 1e-12 && (k + 1 + guardCells) * h <= z0 + 96 * d + 1e-12;
       const double dp = (s.pressure[g.cell(i, 0, k)] - s.pressure[g.cell(i, 0, k - 1)]) / h;
       const double rho = 0.5 * (s.density[g.cell(i, 0, k)] + s.density[g.cell(i, 0, k - 1)]);
       const double epsF = 0.5 * (s.voidFraction[g.cell(i, 0, k)] + s.voidFraction[g.cell(i, 0, k - 1)]);
       const double Us = epsF * s.velocity[2][g.face(2, i, 0, k)];  // local superficial velocity
       const double e3 = epsBed * epsBed * epsBed, phi = 1 - epsBed;
-      const double ergun = -(150 * mu * phi * phi * Us / (e3 * d * d) + 1.75 * rho * phi * Us * Us / (e3 * d));
+      // Ergun (eq. 2.12 lower branch integrated over the bed) plus the convective acceleration
+      // rho u du/dz of step 1 in flow_solver.cpp, which is zero in the bed interior and carries the
+      // acceleration of the gas entering the bed where the face below sees the gap under it
+      const double uf = s.velocity[2][g.face(2, i, 0, k)], ub = s.velocity[2][g.face(2, i, 0, k - 1)];
+      const double ergun = -(150 * mu * phi * phi * Us / (e3 * d * d) + 1.75 * rho * phi * Us * Us / (e3 * d)) -
+                           rho * uf * (uf - ub) / h;
       const double err = inside ? std::fabs(dp - ergun) / std::fabs(ergun) : 0;
       if (inside) {
         shiftWorst = std::max(shiftWorst, err);
@@ -265,6 +270,9 @@ CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int m
                       inside ? std::fabs(dp - ergun) / std::fabs(ergun) : 0.0);
         r.csvRows.push_back(row);
       }
+      if (inside && err > 3e-3)
+        r.details.push_back(fmt("shift %5.1f%%", 100 * shift) + " face " + std::to_string(k) + fmt(": %.1f", dp) +
+                            fmt(" Pa/m vs Ergun %.1f", ergun));
       if (inside && k <= 4)
         r.details.push_back(fmt("shift %5.1f%%", 100 * shift) + " face " + std::to_string(k) + fmt(": %.1f", dp) +
                             fmt(" Pa/m vs Ergun %.1f", ergun));
@@ -369,7 +377,7 @@ std::vector<CaseResult> runVerifyCase(const std::string& name) {
   } else if (name == "G4") {
     out.push_back(verifyMassConservation(7.0));
   } else if (name == "P1") {
-    out.push_back(verifyPackedBed(8, shifts, 4000));
+    out.push_back(verifyPackedBed(8, shifts, 4000, 0));
   } else if (name == "P2") {
     out.push_back(verifyTerminalVelocity("P2-glass-110um", 2525, 110e-6, 1.0));
     out.push_back(verifyTerminalVelocity("P2-bronze-110um", 8900, 110e-6, 3.0));

@@ -21,8 +21,10 @@ CaseResult verifyClosedColumn(const std::string& name, double pressureAtm, doubl
 CaseResult verifyOpenColumn(double periods);          // G2: pressure top and bottom, g = 0
 CaseResult verifyFluidizedColumn(double periods);     // G3: inflow 0.20 m/s bottom, pressure top
 CaseResult verifyMassConservation(double seconds);    // G4
-// P1: packed simple-cubic bed, d = 1 mm, 1 m/s; `columns` of the 8 cell columns (8 = thesis size).
-CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps);
+// P1: packed simple-cubic bed, d = 1 mm, 1 m/s; `columns` of the 8 cell columns (8 = thesis size),
+// the lattice raised by shift x 8 mm. Checked: faces whose two cells, and `guardCells` more on
+// each side, lie fully inside the bed (0 = the thesis criterion).
+CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells);
 // P2: single sphere settling in still air (position held, velocity integrated).
 CaseResult verifyTerminalVelocity(const std::string& name, double density, double diameter, double seconds);
 CaseResult verifyClosures();                          // P4
