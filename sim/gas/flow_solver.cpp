@@ -220,42 +220,47 @@ void solveGas(const Model& model, State& state, Workspace& work) {
     });
   }
 
+  // the faces that carry mass and the matrix pattern, once per grid
+  if (w.matrix.rows() != nc) {
+    w.matrix.resize(nc, nc);
+    w.patternAnalyzed = false;
+    w.flowFaces.clear();
+  }
+  if (w.flowFaces.empty()) {
+    for (int d = 0; d < 3; ++d)
+      forEachFace(g, d, [&](std::array<int, 3> ijk, int f) {
+        const FaceKind kind = faceKind(gas, d, ijk[d]);
+        if (kind == FaceKind::Wall) return;
+        const FaceCells fc = cellsOfFace(g, d, ijk);
+        w.flowFaces.push_back({d, f, fc.left, fc.right, kind == FaceKind::Inflow, g.area(d)});
+      });
+  }
+
   // face velocity and mass flux rate [kg/s] for the pressure iterate p
-  auto faceFlux = [&](int d, const std::array<int, 3>& ijk, int f, const std::vector<double>& p, double& uOut) {
-    const FaceKind kind = faceKind(gas, d, ijk[d]);
-    uOut = 0;
-    if (kind == FaceKind::Wall) return 0.0;
-    const FaceCells fc = cellsOfFace(g, d, ijk);
-    if (kind == FaceKind::Inflow) {
-      const int c = fc.left >= 0 ? fc.left : fc.right;
+  auto faceFlux = [&](const GasFlowFace& ff, const std::vector<double>& p, double& uOut) {
+    const int d = ff.d, f = ff.face;
+    if (ff.inflow) {
       uOut = w.a[d][f];
-      return g.area(d) * w.faceDensity[d][f] * kappa * p[c] * uOut;
+      return ff.area * w.faceDensity[d][f] * kappa * p[ff.left >= 0 ? ff.left : ff.right] * uOut;
     }
-    const double pl = fc.left < 0 ? s.boundaryPressure[d][f] : p[fc.left];
-    const double pr = fc.right < 0 ? s.boundaryPressure[d][f] : p[fc.right];
+    const double pl = ff.left < 0 ? s.boundaryPressure[d][f] : p[ff.left];
+    const double pr = ff.right < 0 ? s.boundaryPressure[d][f] : p[ff.right];
     uOut = w.a[d][f] - w.b[d][f] * (pr - pl);
-    return g.area(d) * w.faceDensity[d][f] * kappa * 0.5 * (pl + pr) * uOut;
+    return ff.area * w.faceDensity[d][f] * kappa * 0.5 * (pl + pr) * uOut;
   };
   auto computeDefect = [&](const std::vector<double>& p, std::vector<double>& def) {
-    def.assign(nc, 0.0);
+    def.resize(nc);
     for (int c = 0; c < nc; ++c) def[c] = eps[c] * kappa * p[c] - w.massOld[c];
-    for (int d = 0; d < 3; ++d) {
-      forEachFace(g, d, [&](std::array<int, 3> ijk, int f) {
-        double uf;
-        const double flux = faceFlux(d, ijk, f, p, uf) * DT / V;
-        const FaceCells fc = cellsOfFace(g, d, ijk);
-        if (fc.left >= 0) def[fc.left] += flux;
-        if (fc.right >= 0) def[fc.right] -= flux;
-      });
+    for (const GasFlowFace& ff : w.flowFaces) {
+      double uf;
+      const double flux = faceFlux(ff, p, uf) * DT / V;
+      if (ff.left >= 0) def[ff.left] += flux;
+      if (ff.right >= 0) def[ff.right] -= flux;
     }
   };
 
   // 2. pressure iterations until eq. 2.38 holds in every cell
   std::vector<double> p = s.pressure;
-  if (w.matrix.rows() != nc) {
-    w.matrix.resize(nc, nc);
-    w.patternAnalyzed = false;
-  }
   int iteration = 0;
   double maxDefect = 0;
   for (;; ++iteration) {
@@ -268,20 +273,18 @@ void solveGas(const Model& model, State& state, Workspace& work) {
                         "pressure iteration did not reach eq. 2.38 within " + std::to_string(iteration) + " iterations");
     w.triplets.clear();
     for (int c = 0; c < nc; ++c) w.triplets.emplace_back(c, c, eps[c] * kappa);
-    for (int d = 0; d < 3; ++d) {
-      forEachFace(g, d, [&](std::array<int, 3> ijk, int f) {
-        if (!faceSolved(faceKind(gas, d, ijk[d]))) return;
-        const FaceCells fc = cellsOfFace(g, d, ijk);
-        const double pl = fc.left < 0 ? s.boundaryPressure[d][f] : p[fc.left];
-        const double pr = fc.right < 0 ? s.boundaryPressure[d][f] : p[fc.right];
-        const double coef = DT / V * g.area(d) * w.faceDensity[d][f] * kappa * 0.5 * (pl + pr) * w.b[d][f];
-        if (fc.left >= 0) w.triplets.emplace_back(fc.left, fc.left, coef);
-        if (fc.right >= 0) w.triplets.emplace_back(fc.right, fc.right, coef);
-        if (fc.left >= 0 && fc.right >= 0) {
-          w.triplets.emplace_back(fc.left, fc.right, -coef);
-          w.triplets.emplace_back(fc.right, fc.left, -coef);
-        }
-      });
+    for (const GasFlowFace& ff : w.flowFaces) {
+      if (ff.inflow) continue;
+      const int d = ff.d, f = ff.face;
+      const double pl = ff.left < 0 ? s.boundaryPressure[d][f] : p[ff.left];
+      const double pr = ff.right < 0 ? s.boundaryPressure[d][f] : p[ff.right];
+      const double coef = DT / V * ff.area * w.faceDensity[d][f] * kappa * 0.5 * (pl + pr) * w.b[d][f];
+      if (ff.left >= 0) w.triplets.emplace_back(ff.left, ff.left, coef);
+      if (ff.right >= 0) w.triplets.emplace_back(ff.right, ff.right, coef);
+      if (ff.left >= 0 && ff.right >= 0) {
+        w.triplets.emplace_back(ff.left, ff.right, -coef);
+        w.triplets.emplace_back(ff.right, ff.left, -coef);
+      }
     }
     w.matrix.setFromTriplets(w.triplets.begin(), w.triplets.end());
     if (!w.patternAnalyzed) {
@@ -296,16 +299,12 @@ void solveGas(const Model& model, State& state, Workspace& work) {
 
   // 3. conservative update with the accepted fluxes; p from the equation of state
   std::vector<double> massNew = w.massOld;
-  for (int d = 0; d < 3; ++d) {
-    std::vector<double>& u = s.velocity[d];
-    forEachFace(g, d, [&](std::array<int, 3> ijk, int f) {
-      double uf;
-      const double flux = faceFlux(d, ijk, f, p, uf) * DT / V;
-      u[f] = uf;
-      const FaceCells fc = cellsOfFace(g, d, ijk);
-      if (fc.left >= 0) massNew[fc.left] -= flux;
-      if (fc.right >= 0) massNew[fc.right] += flux;
-    });
+  for (const GasFlowFace& ff : w.flowFaces) {
+    double uf;
+    const double flux = faceFlux(ff, p, uf) * DT / V;
+    s.velocity[ff.d][ff.face] = uf;
+    if (ff.left >= 0) massNew[ff.left] -= flux;
+    if (ff.right >= 0) massNew[ff.right] += flux;
   }
   for (int c = 0; c < nc; ++c) {
     s.density[c] = massNew[c] / eps[c];

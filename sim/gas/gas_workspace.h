@@ -8,7 +8,16 @@
 
 namespace vibrobed::sim {
 
+// a face that carries mass (not a wall), with its cells; built once per grid
+struct GasFlowFace {
+  int d = 0, face = 0;        // direction and index among the faces normal to d
+  int left = -1, right = -1;  // cells on the - / + side, -1 outside the box
+  bool inflow = false;        // fixed velocity (else solved: interior or prescribed pressure)
+  double area = 0;            // [m^2]
+};
+
 struct GasWorkspace {
+  std::vector<GasFlowFace> flowFaces;    // every non-wall face, all directions
   // u_f = a_f - b_f (p_R - p_L) on every solved face (faces normal to d), eq. 2.26 discretized
   std::array<std::vector<double>, 3> a;  // [m/s]
   std::array<std::vector<double>, 3> b;  // [m^2 s/kg]
