@@ -62,29 +62,52 @@ double faceVoidFraction(const GasModel& gas, const GasGrid& g, const GasState& s
   return 0.5 * (clampedEps(gas, s.voidFraction[g.cell(lo)]) + clampedEps(gas, s.voidFraction[g.cell(ijk)]));
 }
 
+// the per-cell table of forEachFaceWeight, from the current eps
+void buildCellCoupling(const GasModel& gas, const GasGrid& g, const GasState& s, std::vector<GasCellCoupling>& table) {
+  table.resize(g.nCells());
+  for (int k = 0; k < g.n[2]; ++k)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) {
+        const std::array<int, 3> ijk{i, j, k};
+        const int c = g.cell(ijk);
+        const double epsCell = clampedEps(gas, s.voidFraction[c]);
+        GasCellCoupling& t = table[c];
+        for (int d = 0; d < 3; ++d) {
+          auto hi = ijk;
+          hi[d] += 1;
+          t.lo[d] = faceVoidFraction(gas, g, s, d, ijk) / epsCell;
+          t.hi[d] = faceVoidFraction(gas, g, s, d, hi) / epsCell;
+          t.solvedLo[d] = faceSolved(faceKind(gas, d, ijk[d]));
+          t.solvedHi[d] = faceSolved(faceKind(gas, d, hi[d]));
+        }
+      }
+}
+
 // f(face, W, U, solved) for the faces normal to d: half of each cell weight w_ic to each of its
 // two faces (eq. 2.43) for the particle velocity part (W), and the same half scaled by
 // eps_face / eps_cell for the gas velocity part (U): the particle sees the cell's interstitial
 // velocity (mean superficial velocity of the two faces over eps_cell), which stays right in a
 // cell next to a jump in eps. `solved` is false for fixed-velocity faces (wall, inflow).
 template <class F>
-void forEachFaceWeight(const GasModel& gas, const GasGrid& g, const GasState& s, const ParticleWeights& pw, int d,
+void forEachFaceWeight(const std::vector<GasCellCoupling>& table, const GasGrid& g, const ParticleWeights& pw, int d,
                        F&& f) {
+  const auto e = g.faceExtent(d);
+  std::array<int, 3> step{1, e[0], e[0] * e[1]};
   forEachCellWeight(g, pw, [&](std::array<int, 3> ijk, double w) {
-    auto hi = ijk;
-    hi[d] += 1;
-    const double epsCell = clampedEps(gas, s.voidFraction[g.cell(ijk)]);
-    const double Wl = 0.5 * w, Wh = 0.5 * w;
-    f(g.face(d, ijk), Wl, Wl * faceVoidFraction(gas, g, s, d, ijk) / epsCell, faceSolved(faceKind(gas, d, ijk[d])));
-    f(g.face(d, hi), Wh, Wh * faceVoidFraction(gas, g, s, d, hi) / epsCell, faceSolved(faceKind(gas, d, hi[d])));
+    const GasCellCoupling& t = table[g.cell(ijk)];
+    const int fl = g.face(d, ijk), fh = fl + step[d];
+    const double W = 0.5 * w;
+    f(fl, W, W * t.lo[d], t.solvedLo[d]);
+    f(fh, W, W * t.hi[d], t.solvedHi[d]);
   });
 }
 
-Vec3 gasVelocityAt(const GasModel& gas, const GasGrid& g, const GasState& s, const ParticleWeights& pw) {
+Vec3 gasVelocityAt(const std::vector<GasCellCoupling>& table, const GasGrid& g, const GasState& s,
+                   const ParticleWeights& pw) {
   Vec3 u;
   for (int d = 0; d < 3; ++d) {
     double sum = 0;
-    forEachFaceWeight(gas, g, s, pw, d, [&](int f, double, double U, bool) { sum += U * s.velocity[d][f]; });
+    forEachFaceWeight(table, g, pw, d, [&](int f, double, double U, bool) { sum += U * s.velocity[d][f]; });
     u[d] = sum;
   }
   return u;
@@ -107,13 +130,15 @@ double faceGradient(const GasGrid& g, const GasState& s, int d, std::array<int, 
 
 // grad p at a particle: per covered cell the mean of its two face gradients, a fixed face
 // taking the value of the cell's other face (buoyancy stays whole next to a wall)
-Vec3 pressureGradientAt(const GasModel& gas, const GasGrid& g, const GasState& s, const ParticleWeights& pw) {
+Vec3 pressureGradientAt(const std::vector<GasCellCoupling>& table, const GasGrid& g, const GasState& s,
+                        const ParticleWeights& pw) {
   Vec3 grad;
   forEachCellWeight(g, pw, [&](std::array<int, 3> ijk, double w) {
+    const GasCellCoupling& t = table[g.cell(ijk)];
     for (int d = 0; d < 3; ++d) {
       auto hi = ijk;
       hi[d] += 1;
-      const bool sl = faceSolved(faceKind(gas, d, ijk[d])), sh = faceSolved(faceKind(gas, d, hi[d]));
+      const bool sl = t.solvedLo[d], sh = t.solvedHi[d];
       if (!sl && !sh) continue;
       const double gl = sl ? faceGradient(g, s, d, ijk) : faceGradient(g, s, d, hi);
       const double gh = sh ? faceGradient(g, s, d, hi) : gl;
@@ -125,19 +150,20 @@ Vec3 pressureGradientAt(const GasModel& gas, const GasGrid& g, const GasState& s
 
 }  // namespace
 
-void mapDragToGrid(const Model& model, State& state) {
+void mapDragToGrid(const Model& model, State& state, Workspace& work) {
+  const int nThreads = work.nThreads;
   const GasModel& gas = model.gas;
   const GasGrid g(gas);
   GasState& s = state.gas;
   const int n = state.nParticles;
   const double V = g.volume(), mu = gas.viscosity;
-  for (int d = 0; d < 3; ++d) {
-    s.beta[d].assign(g.nFaces(d), 0.0);
-    s.betaVelocity[d].assign(g.nFaces(d), 0.0);
-  }
+  std::vector<GasCellCoupling>& table = work.gas.cellCoupling;
+  buildCellCoupling(gas, g, s, table);
   s.dragCoefficient.resize(n);
   s.couplingPosition.resize(n);
   s.couplingVelocity.resize(n);
+  // per particle, in parallel: c'_i from the local eps, rho and slip velocity
+#pragma omp parallel for schedule(static) num_threads(nThreads)
   for (int p = 0; p < n; ++p) {
     const double R = state.radius[p];
     const Vec3 v = state.velocity[p];
@@ -148,15 +174,24 @@ void mapDragToGrid(const Model& model, State& state) {
       rho += w * s.density[g.cell(ijk)];
     });
     eps = std::fmax(eps, gas.minVoidFraction);
-    const Vec3 u = gasVelocityAt(gas, g, s, pw);
+    const Vec3 u = gasVelocityAt(table, g, s, pw);
     const double Re = 2 * R * rho * eps * norm(u - v) / mu;
     const double c = 6 * M_PI * mu * R * dragFactor(gas.closure, Re, eps);  // eq. 2.11
-    const double cHeld = c / (1 + gas.timeStep * c * state.invMass[p]);
-    s.dragCoefficient[p] = cHeld;
+    s.dragCoefficient[p] = c / (1 + gas.timeStep * c * state.invMass[p]);
     s.couplingPosition[p] = state.position[p];
     s.couplingVelocity[p] = v;
+  }
+  // onto the faces, serially (the sums are then independent of the thread count)
+  for (int d = 0; d < 3; ++d) {
+    s.beta[d].assign(g.nFaces(d), 0.0);
+    s.betaVelocity[d].assign(g.nFaces(d), 0.0);
+  }
+  for (int p = 0; p < n; ++p) {
+    const ParticleWeights pw = weightsAt(g, s.couplingPosition[p], state.radius[p]);
+    const double cHeld = s.dragCoefficient[p];
+    const Vec3& v = s.couplingVelocity[p];
     for (int d = 0; d < 3; ++d) {
-      forEachFaceWeight(gas, g, s, pw, d, [&](int f, double W, double U, bool solved) {
+      forEachFaceWeight(table, g, pw, d, [&](int f, double W, double U, bool solved) {
         if (!solved) return;
         s.beta[d][f] += U * cHeld / V;
         s.betaVelocity[d][f] += W * cHeld * v[d] / V;
@@ -172,14 +207,17 @@ void addDragForces(const Model& model, State& state, Workspace& work) {
   const int n = state.nParticles;
   if (s.particleForceStale || static_cast<int>(s.particleForce.size()) != n) {
     const GasGrid g(gas);
+    std::vector<GasCellCoupling>& table = work.gas.cellCoupling;
+    buildCellCoupling(gas, g, s, table);
     s.particleForce.assign(n, Vec3{});
     s.particleDrag.assign(n, Vec3{});
     const int mapped = std::min<int>(n, s.dragCoefficient.size());
+#pragma omp parallel for schedule(static) num_threads(work.nThreads)
     for (int p = 0; p < mapped; ++p) {
       const double R = state.radius[p];
       const ParticleWeights pw = weightsAt(g, s.couplingPosition[p], R);
-      const Vec3 u = gasVelocityAt(gas, g, s, pw);
-      const Vec3 gradP = pressureGradientAt(gas, g, s, pw);
+      const Vec3 u = gasVelocityAt(table, g, s, pw);
+      const Vec3 gradP = pressureGradientAt(table, g, s, pw);
       const Vec3 drag = s.dragCoefficient[p] * (u - s.couplingVelocity[p]);  // eq. 2.11, held over DT
       s.particleDrag[p] = drag;
       s.particleForce[p] = drag - (4.0 / 3.0 * M_PI * R * R * R) * gradP;
@@ -196,7 +234,7 @@ void initGasState(const Model& model, State& state) {
   Workspace scratch;
   computeVoidFraction(model, state, scratch);
   setHydrostaticGas(model, state);
-  mapDragToGrid(model, state);
+  mapDragToGrid(model, state, scratch);
 }
 
 }  // namespace vibrobed::sim

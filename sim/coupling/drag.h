@@ -10,7 +10,7 @@ namespace vibrobed::sim {
 // Once per DT, before solveGas: per particle the drag coefficient c'_i from the local eps, rho,
 // u and v_i (closure of model.gas), and on every solved face beta_f = sum W c' / V and
 // betaVelocity_f = sum W c' v / V, which solveGas treats implicitly in u.
-void mapDragToGrid(const Model& model, State& state);
+void mapDragToGrid(const Model& model, State& state, Workspace& work);
 
 // Every particle sub-step: adds F_d = c'_i (u_i - v_i) and -V_i grad p_i, both held over the
 // gas step, to state.force of each mobile particle (invMass > 0). See drag.cpp for the scheme.

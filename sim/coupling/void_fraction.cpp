@@ -57,7 +57,7 @@ void computeVoidFraction(const Model& model, State& state, Workspace& work) {
   const double V = g.volume();
   eps.resize(g.nCells());
   for (int c = 0; c < g.nCells(); ++c) eps[c] = 1 - solid[c] / V;
-  mapDragToGrid(model, state);
+  mapDragToGrid(model, state, work);
 }
 
 }  // namespace vibrobed::sim

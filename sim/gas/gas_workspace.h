@@ -16,7 +16,15 @@ struct GasFlowFace {
   double area = 0;            // [m^2]
 };
 
+// per cell and direction, what a particle in it sees of the two faces normal to d
+// (coupling, rebuilt from eps once per DT): weight factor eps_face / eps_cell and whether solved
+struct GasCellCoupling {
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool solvedLo[3] = {false, false, false}, solvedHi[3] = {false, false, false};
+};
+
 struct GasWorkspace {
+  std::vector<GasCellCoupling> cellCoupling;  // (cells) mapDragToGrid / addDragForces
   std::vector<GasFlowFace> flowFaces;    // every non-wall face, all directions
   // u_f = a_f - b_f (p_R - p_L) on every solved face (faces normal to d), eq. 2.26 discretized
   std::array<std::vector<double>, 3> a;  // [m/s]
