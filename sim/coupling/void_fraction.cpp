@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cassert>
-#include <chrono>
 #include <cmath>
 
 #include "sim/coupling/drag.h"
@@ -38,23 +37,41 @@ AxisWeights axisWeights(double x, double R, double h, int n) {
   return aw;
 }
 
-void computeVoidFraction(const Model& model, State& state, Workspace& work) {
+void computeParticleWeights(const Model& model, const std::vector<Vec3>& position, const std::vector<double>& radius,
+                            int n, GasParticleWeights& out) {
   const GasGrid g(model.gas);
-  std::vector<double>& eps = state.gas.voidFraction;
-  std::vector<double> solid(g.nCells(), 0.0);
-  for (int p = 0; p < state.nParticles; ++p) {
-    const Vec3& x = state.position[p];
-    const double R = state.radius[p];
-    const double volume = 4.0 / 3.0 * M_PI * R * R * R;
+  out.start.assign(n + 1, 0);
+  out.cell.clear();
+  out.weight.clear();
+  for (int p = 0; p < n; ++p) {
+    const Vec3& x = position[p];
+    const double R = radius[p];
     const AxisWeights wx = axisWeights(x.x, R, g.h[0], g.n[0]);
     const AxisWeights wy = axisWeights(x.y, R, g.h[1], g.n[1]);
     const AxisWeights wz = axisWeights(x.z, R, g.h[2], g.n[2]);
     for (int c = 0; c < wz.count; ++c)
       for (int b = 0; b < wy.count; ++b)
-        for (int a = 0; a < wx.count; ++a)
-          solid[g.cell(wx.first + a, wy.first + b, wz.first + c)] += wx.w[a] * wy.w[b] * wz.w[c] * volume;
+        for (int a = 0; a < wx.count; ++a) {
+          const double w = wx.w[a] * wy.w[b] * wz.w[c];
+          if (w == 0) continue;
+          out.cell.push_back(g.cell(wx.first + a, wy.first + b, wz.first + c));
+          out.weight.push_back(w);
+        }
+    out.start[p + 1] = static_cast<int>(out.cell.size());
+  }
+}
+
+void computeVoidFraction(const Model& model, State& state, Workspace& work) {
+  const GasGrid g(model.gas);
+  GasParticleWeights& pw = work.gas.particleWeights;
+  computeParticleWeights(model, state.position, state.radius, state.nParticles, pw);
+  std::vector<double> solid(g.nCells(), 0.0);
+  for (int p = 0; p < state.nParticles; ++p) {
+    const double R = state.radius[p], volume = 4.0 / 3.0 * M_PI * R * R * R;
+    for (int e = pw.start[p]; e < pw.start[p + 1]; ++e) solid[pw.cell[e]] += pw.weight[e] * volume;
   }
   const double V = g.volume();
+  std::vector<double>& eps = state.gas.voidFraction;
   eps.resize(g.nCells());
   for (int c = 0; c < g.nCells(); ++c) eps[c] = 1 - solid[c] / V;
   mapDragToGrid(model, state, work);

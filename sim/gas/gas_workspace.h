@@ -6,6 +6,8 @@
 
 #include <Eigen/Sparse>
 
+#include "sim/vec3.h"
+
 namespace vibrobed::sim {
 
 // a face that carries mass (not a wall), with its cells; built once per grid
@@ -16,15 +18,27 @@ struct GasFlowFace {
   double area = 0;            // [m^2]
 };
 
-// per cell and direction, what a particle in it sees of the two faces normal to d
-// (coupling, rebuilt from eps once per DT): weight factor eps_face / eps_cell and whether solved
+// per cell, what a particle in it sees (coupling, rebuilt once per DT from the gas fields)
 struct GasCellCoupling {
-  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  double eps = 1, rho = 0;     // clamped eps [-], rho_g [kg/m^3]
+  Vec3 velocity;               // interstitial gas velocity at the cell [m/s] (see coupling/drag.cpp)
+  Vec3 pressureGradient;       // [Pa/m]
+  int faceLo[3] = {0, 0, 0};   // index of the face normal to d below the cell (the one above: + stride)
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  // eps_face / eps_cell of the two faces
   bool solvedLo[3] = {false, false, false}, solvedHi[3] = {false, false, false};
+};
+
+// volume weights particle -> cells (eq. 2.14) in CSR form, from the positions of the last
+// computeVoidFraction (GasState::couplingPosition)
+struct GasParticleWeights {
+  std::vector<int> start;      // (nParticles + 1)
+  std::vector<int> cell;       // (entries)
+  std::vector<double> weight;  // (entries) sum per particle = 1
 };
 
 struct GasWorkspace {
   std::vector<GasCellCoupling> cellCoupling;  // (cells) mapDragToGrid / addDragForces
+  GasParticleWeights particleWeights;         // computeVoidFraction
   std::vector<GasFlowFace> flowFaces;    // every non-wall face, all directions
   // u_f = a_f - b_f (p_R - p_L) on every solved face (faces normal to d), eq. 2.26 discretized
   std::array<std::vector<double>, 3> a;  // [m/s]
