@@ -1,4 +1,5 @@
 // Tests of sim/coupling/drag.cpp: P1 packed bed (Ergun), P2 terminal velocity, exact exchange.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -103,4 +104,52 @@ TEST(DragLong, TerminalVelocities) {
     report(r);
     EXPECT_TRUE(r.pass) << r.name;
   }
+}
+
+TEST(Drag, StiffCouplingStaysStable) {
+  // 1 um glass spheres at solids fraction ~0.4 in 10 um cells, 10 atm: DT / tau_p ~ 10 on the
+  // particle side and DT beta / (eps rho) ~ 1e3 on the gas side; held drag and implicit beta
+  // must keep both bounded (an explicit drag c (u - v) held over DT would amplify the slip by
+  // |1 - DT/tau_p| ~ 5 per gas step)
+  Model m;
+  m.box.size = {30e-6, 30e-6, 30e-6};
+  const Scene scene = parseScene("[gas]\npressure = 1013250\ncells = [3, 3, 3]\ntime_step = 2.5e-5\n");
+  SceneReader reader(scene);
+  compileGas(reader, m);
+  State s;
+  unsigned seed = 7;
+  auto rnd = [&]() { seed = seed * 1103515245u + 12345u; return ((seed >> 8) & 0xffff) / 65536.0; };
+  const double R = 1e-6, mass = 2525 * 4.0 / 3.0 * M_PI * R * R * R;
+  for (int p = 0; p < 2500; ++p) {
+    s.position.push_back({30e-6 * rnd(), 30e-6 * rnd(), 30e-6 * rnd()});
+    s.velocity.push_back({0.01 * (rnd() - 0.5), 0.01 * (rnd() - 0.5), 0.01 * (rnd() - 0.5)});
+    s.force.push_back({});
+    s.radius.push_back(R);
+    s.invMass.push_back(1 / mass);
+    ++s.nParticles;
+  }
+  initGasState(m, s);
+  Workspace w;
+  const int sub = 10;
+  double maxV = 0, maxU = 0;
+  for (int n = 0; n < 200; ++n) {
+    for (int k = 0; k < sub; ++k) {
+      for (int p = 0; p < s.nParticles; ++p) s.force[p] = mass * m.gravity;
+      addDragForces(m, s, w);
+      for (int p = 0; p < s.nParticles; ++p) s.velocity[p] += m.gas.timeStep / sub * s.invMass[p] * s.force[p];
+    }
+    s.time += m.gas.timeStep;
+    computeVoidFraction(m, s, w);
+    solveGas(m, s, w);
+    maxV = 0;
+    maxU = 0;
+    for (const Vec3& v : s.velocity) maxV = std::max(maxV, norm(v));
+    for (int d = 0; d < 3; ++d)
+      for (double u : s.gas.velocity[d]) maxU = std::max(maxU, std::fabs(u));
+  }
+  std::printf("after 200 DT: max particle speed %.3e m/s, max gas speed %.3e m/s, eps min %.3f\n", maxV, maxU,
+              *std::min_element(s.gas.voidFraction.begin(), s.gas.voidFraction.end()));
+  EXPECT_TRUE(std::isfinite(maxV) && std::isfinite(maxU));
+  EXPECT_LT(maxV, 1e-3);  // started at up to 0.009 m/s; settles to the hindered terminal velocity
+  EXPECT_LT(maxU, 1e-3);
 }
