@@ -22,10 +22,10 @@ void writeCsv(const std::filesystem::path& dir, const sim::CaseResult& r) {
 }  // namespace
 
 void registerVerifyCommand(CLI::App& root, int& exitCode) {
-  auto* cmd = root.add_subcommand("verify", "run the gas verification cases G1-G4, P1, P2, P4 (VALIDATION.md)");
+  auto* cmd = root.add_subcommand("verify", "run the gas verification cases G1-G4, P1-P4 (VALIDATION.md)");
   auto name = std::make_shared<std::string>("all");
   auto outDir = std::make_shared<std::string>("verify-out");
-  cmd->add_option("name", *name, "case: G1 G2 G3 G4 P1 P2 P4 or all")->capture_default_str();
+  cmd->add_option("name", *name, "case: G1 G2 G3 G4 P1 P2 P3 P4 or all")->capture_default_str();
   cmd->add_option("--out", *outDir, "directory for the CSV files")->capture_default_str();
   cmd->callback([name, outDir, &exitCode]() {
     std::vector<std::string> names = *name == "all" ? sim::verifyCaseNames() : std::vector<std::string>{*name};
@@ -33,7 +33,7 @@ void registerVerifyCommand(CLI::App& root, int& exitCode) {
     for (const std::string& n : names) {
       const auto results = sim::runVerifyCase(n);
       if (results.empty()) {
-        std::fprintf(stderr, "vibrobed verify: unknown case '%s' (G1 G2 G3 G4 P1 P2 P4 all)\n", n.c_str());
+        std::fprintf(stderr, "vibrobed verify: unknown case '%s' (G1 G2 G3 G4 P1 P2 P3 P4 all)\n", n.c_str());
         exitCode = 2;
         return;
       }

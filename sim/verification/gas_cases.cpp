@@ -328,6 +328,57 @@ CaseResult verifyTerminalVelocity(const std::string& name, double density, doubl
   return r;
 }
 
+CaseResult verifyHeldSuspension(double diameter, double seconds) {
+  // 1 x 1 x 40 cells of 4 d; a simple cubic bed 24 cells high, positions held, velocities free:
+  // at steady state every particle's drag + pressure force carries its weight, so the pressure
+  // drop over the bed is the bed weight per area (the momentum balance of P3 without contacts)
+  const double d = diameter, h = 4 * d, R = 0.5 * d, rhoS = 2525;
+  const double mass = rhoS * M_PI / 6 * d * d * d, U = 0.18 * std::pow(d / 0.25e-3, 2);
+  auto lattice = [&](State& s) {
+    for (int k = 0; k < 96; ++k)
+      for (int b = 0; b < 4; ++b)
+        for (int a = 0; a < 4; ++a) addParticle(s, {(a + 0.5) * d, (b + 0.5) * d, 8 * h + (k + 0.5) * d}, R, 1 / mass);
+  };
+  auto c = makeCase("pressure = 101325\ntemperature = 293.15\ncells = [1, 1, 40]\ntime_step = 2.5e-5\n"
+                    "boundary.bottom = \"inflow\"\nboundary.bottom_velocity = " + fmt("%.17g", U) +
+                        "\nboundary.top = \"pressure\"\n",
+                    {h, h, 40 * h}, 0, 0, {0, 0, -9.81}, lattice);
+  State& s = c->state;
+  const GasModel& gas = c->model.gas;
+  const int sub = 10;
+  const long long steps = std::llround(seconds / gas.timeStep);
+  for (long long n = 0; n < steps; ++n) {
+    for (int k = 0; k < sub; ++k) {
+      for (int p = 0; p < s.nParticles; ++p) s.force[p] = mass * c->model.gravity;
+      addDragForces(c->model, s, c->work);
+      for (int p = 0; p < s.nParticles; ++p) s.velocity[p] += gas.timeStep / sub * s.invMass[p] * s.force[p];
+    }
+    s.time += gas.timeStep;
+    computeVoidFraction(c->model, s, c->work);
+    solveGas(c->model, s, c->work);
+  }
+  // from the centre of cell 6 (below the bed) to the centre of cell 33 (above it)
+  const int kb = 6, ka = 33;
+  const double rhoG = s.gas.density[20], A = h * h, span = (ka - kb) * h;
+  const double dp = s.gas.pressure[kb] - s.gas.pressure[ka];
+  const double solidVolume = s.nParticles * M_PI / 6 * d * d * d;
+  const double target = (s.nParticles * mass * 9.81 + rhoG * 9.81 * (A * span - solidVolume)) / A;
+  double vMean = 0;
+  for (const Vec3& v : s.velocity) vMean += v.z / s.nParticles;
+  CaseResult r;
+  r.name = "P3-held";
+  const double err = std::fabs(dp - target) / target;
+  r.pass = err <= 0.01;
+  r.measured = fmt("%.3f Pa", dp);
+  r.target = fmt("%.3f Pa", target) + " +-1% (bed weight per area + gas in the span)";
+  r.details.push_back(fmt("d = %g m", d) + fmt(", inflow %.3f m/s", U) + fmt(", %g s, ", seconds) +
+                      fmt("rel error %.3e, ", err) + fmt("mean particle v_z %.4f m/s (positions held)", vMean));
+  r.details.push_back("not the fluidized-bed P3: that needs contacts (step()); this checks the coupled momentum balance");
+  r.csvHeader = "dp_Pa,target_Pa,relative_error";
+  r.csvRows.push_back(fmt("%.6f", dp) + "," + fmt("%.6f", target) + "," + fmt("%.3e", err));
+  return r;
+}
+
 CaseResult verifyClosures() {
   // (eps, Re, eq. 2.12, eq. 2.13) evaluated in 30-digit arithmetic (mpmath) from the same doubles
   static const double table[10][4] = {
@@ -360,7 +411,7 @@ CaseResult verifyClosures() {
   return r;
 }
 
-std::vector<std::string> verifyCaseNames() { return {"G1", "G2", "G3", "G4", "P1", "P2", "P4"}; }
+std::vector<std::string> verifyCaseNames() { return {"G1", "G2", "G3", "G4", "P1", "P2", "P3", "P4"}; }
 
 std::vector<CaseResult> runVerifyCase(const std::string& name) {
   std::vector<CaseResult> out;
@@ -382,6 +433,8 @@ std::vector<CaseResult> runVerifyCase(const std::string& name) {
     out.push_back(verifyTerminalVelocity("P2-glass-110um", 2525, 110e-6, 1.0));
     out.push_back(verifyTerminalVelocity("P2-bronze-110um", 8900, 110e-6, 3.0));
     out.push_back(verifyTerminalVelocity("P2-glass-1mm", 2525, 1e-3, 6.0));
+  } else if (name == "P3") {
+    out.push_back(verifyHeldSuspension(0.5e-3, 1.0));
   } else if (name == "P4") {
     out.push_back(verifyClosures());
   }

@@ -27,6 +27,8 @@ CaseResult verifyMassConservation(double seconds);    // G4
 CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells);
 // P2: single sphere settling in still air (position held, velocity integrated).
 CaseResult verifyTerminalVelocity(const std::string& name, double density, double diameter, double seconds);
+// P3 without contacts: a bed with held positions in an upward flow; pressure drop = weight / area
+CaseResult verifyHeldSuspension(double diameter, double seconds);
 CaseResult verifyClosures();                          // P4
 
 // every case by name at the thesis sizes ("all" runs them in this order)

@@ -153,3 +153,9 @@ TEST(Drag, StiffCouplingStaysStable) {
   EXPECT_LT(maxV, 1e-3);  // started at up to 0.009 m/s; settles to the hindered terminal velocity
   EXPECT_LT(maxU, 1e-3);
 }
+
+TEST(Drag, HeldSuspensionCarriesTheBedWeight) {
+  const CaseResult r = verifyHeldSuspension(0.25e-3, 0.15);
+  report(r);
+  EXPECT_TRUE(r.pass);
+}
