@@ -26,7 +26,7 @@ std::string instabilityMessage(const std::string& check, const std::string& wher
 
 SceneError::SceneError(std::string file_, std::string key_, int line_, std::string allowed_, const std::string& message)
     : std::runtime_error(sceneMessage(file_, key_, line_, allowed_, message)),
-      file(std::move(file_)), key(std::move(key_)), line(line_), allowed(std::move(allowed_)) {}
+      file(std::move(file_)), key(std::move(key_)), line(line_), allowed(std::move(allowed_)), detail(message) {}
 
 Instability::Instability(std::string check_, std::string where_, double time_, const std::string& detail)
     : std::runtime_error(instabilityMessage(check_, where_, time_, detail)),

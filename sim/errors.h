@@ -12,6 +12,7 @@ struct SceneError : std::runtime_error {
   std::string key;      // dotted key, e.g. "vibration.frequency"
   int line = 0;         // 1-based line in the file, 0 when unknown
   std::string allowed;  // allowed range or values, e.g. "(0, 1e4] Hz"
+  std::string detail;   // the message without file, line and key
   SceneError(std::string file_, std::string key_, int line_, std::string allowed_, const std::string& message);
 };
 

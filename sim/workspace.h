@@ -43,6 +43,9 @@ struct Workspace {
   int nThreads = 1;
   std::vector<std::vector<Vec3>> threadForce;   // per-thread force accumulators (nThreads x nParticles)
   std::vector<std::vector<Vec3>> threadTorque;
+  std::vector<Vec3> planeForce;                 // [N] force of the particles on each plane, last pass
+  double speedLimit = 0;                        // [m/s] checkState's energy blow-up bound, set by prepareWorkspace
+  bool forcesValid = false;                     // velocity Verlet: force holds F(t)
   double maxOverlapRatio = 0;                   // max delta / d of the last contact pass [-]
   Profile profile;
 };

@@ -1,0 +1,123 @@
+// `vibrobed run SCENE`: settle (t < 0), run to time.end, write stats.csv rows per output interval
+// and summary.json; progress on stderr; an instability stops the run with a diagnosis.
+#include "app/headless_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "app/commands.h"
+#include "app/run_output.h"
+#include "app/scene_files.h"
+#include "sim/analysis/bed_stats.h"
+#include "sim/errors.h"
+#include "sim/step.h"
+
+namespace vibrobed::app {
+
+namespace {
+
+void progress(double t, double end, double wall, bool final) {
+  const double done = end > 0 ? std::clamp(t / end, 0.0, 1.0) : 1.0;
+  const double simulated = std::max(t, 0.0);
+  const double ratio = wall > 0 ? simulated / wall : 0;
+  const double eta = ratio > 0 ? (end - simulated) / ratio : 0;
+  std::fprintf(stderr, "\r  %5.1f %%  t = %.4f s  sim/wall = %.3g  ETA %.0f s   %s", 100 * done, t, ratio, eta,
+               final ? "\n" : "");
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+int runHeadless(const RunOptions& opt) {
+  std::vector<std::string> sets = opt.sets;
+  if (opt.time >= 0) sets.push_back("time.end=" + std::to_string(opt.time));
+  sim::Compiled compiled = loadAndCompile(opt.scene, sets);
+  const sim::Model& model = compiled.model;
+  sim::State& state = compiled.state;
+  const std::string out = opt.out.empty() ? "out/" + std::filesystem::path(opt.scene).stem().string() : opt.out;
+  std::filesystem::create_directories(out);
+
+  sim::Workspace work;
+  sim::prepareWorkspace(model, state, work, opt.threads);
+  StatsWriter stats(out + "/stats.csv", model);
+  std::fprintf(stderr, "vibrobed run %s: %d particles, dt = %.4g s (K_N = %.3g), %d sub-steps per DT, %s\n",
+               model.name.c_str(), state.nParticles, model.particleTimeStep, model.stepsPerContact,
+               model.particleStepsPerGasStep, model.gas.enabled ? "gas on" : "vacuum (no gas stages)");
+
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  auto wall = [&start]() { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  double nextOutput = 0, nextProgress = 1.0;
+  std::string status = "completed", diagnosis;
+  int exitCode = 0;
+  const double eps = 0.5 * model.particleTimeStep;
+  try {
+    while (state.time < model.endTime - eps) {
+      if (state.time >= nextOutput - eps) {
+        stats.writeRow(model, state, work);
+        nextOutput += model.outputInterval;
+      }
+      sim::step(model, state, work);
+      if (!opt.quiet && wall() > nextProgress) {
+        progress(state.time, model.endTime, wall(), false);
+        nextProgress = wall() + 1.0;
+      }
+    }
+    stats.writeRow(model, state, work);
+  } catch (const sim::Instability& e) {
+    status = "unstable";
+    diagnosis = e.what();
+    exitCode = 3;
+  }
+  const double seconds = wall();
+  if (!opt.quiet) progress(state.time, model.endTime, seconds, true);
+
+  const sim::Profile& p = work.profile;
+  const double particleSteps = static_cast<double>(p.steps) * state.nParticles;
+  JsonObject summary;
+  summary.add("scene", model.name);
+  summary.add("scene_file", model.sourcePath);
+  summary.add("status", status);
+  if (!diagnosis.empty()) summary.add("diagnosis", diagnosis);
+  summary.add("particles", state.nParticles);
+  summary.add("simulated_time", state.time);
+  summary.add("steps", static_cast<long long>(p.steps));
+  summary.add("particle_time_step", model.particleTimeStep);
+  summary.add("steps_per_contact", model.stepsPerContact);
+  summary.add("threads", work.nThreads);
+  summary.add("wall_time", seconds);
+  summary.add("particle_steps_per_s", seconds > 0 ? particleSteps / seconds : 0.0);
+  summary.add("neighbor_rebuilds", static_cast<long long>(work.neighbors.builds));
+  summary.add("stats_rows", stats.rows());
+  const sim::BedStats b = sim::computeBedStats(model, state);
+  summary.add("final_h_rel", b.hRel);
+  std::string profile = "{";
+  const std::pair<const char*, double> stages[] = {
+      {"neighbor_list", p.neighborList}, {"body_forces", p.bodyForces}, {"contacts", p.contacts}, {"walls", p.walls},
+      {"drag", p.drag}, {"integrate", p.integrate}, {"void_fraction", p.voidFraction}, {"gas", p.gas},
+      {"check", p.check}, {"total", p.total}};
+  for (const auto& [name, sec] : stages) profile += std::string(profile.size() > 1 ? ", " : "") + "\"" + name + "\": " + std::to_string(sec);
+  summary.addRaw("profile_seconds", profile + "}");
+  summary.add("vibrobed_version", VIBROBED_VERSION);
+  summary.write(out + "/summary.json");
+  if (exitCode != 0) std::fprintf(stderr, "vibrobed: %s\nvibrobed: files kept in %s\n", diagnosis.c_str(), out.c_str());
+  else std::fprintf(stderr, "vibrobed: wrote %s/stats.csv (%d rows) and %s/summary.json\n", out.c_str(), stats.rows(), out.c_str());
+  return exitCode;
+}
+
+void registerRunCommand(CLI::App& root, int& exitCode) {
+  auto opt = std::make_shared<RunOptions>();
+  CLI::App* cmd = root.add_subcommand("run", "Run a scene headlessly: stats.csv, summary.json (and frames)");
+  cmd->add_option("scene", opt->scene, "Scene file or preset name (see `vibrobed scenes`)")->required();
+  cmd->add_option("--set", opt->sets, "Override a scene key: key=value (repeatable)");
+  cmd->add_option("--time", opt->time, "Simulated time [s] (overrides time.end)");
+  cmd->add_option("--out", opt->out, "Output folder (default out/<scene>)");
+  cmd->add_option("--threads", opt->threads, "OpenMP threads")->check(CLI::Range(1, 256));
+  cmd->add_flag("--quiet", opt->quiet, "No progress line");
+  cmd->callback([opt, &exitCode]() { exitCode = runHeadless(*opt); });
+}
+
+}  // namespace vibrobed::app

@@ -1,0 +1,20 @@
+// `vibrobed run`: a headless run of a scene writing stats.csv and summary.json.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace vibrobed::app {
+
+struct RunOptions {
+  std::string scene;                 // preset name or path
+  std::vector<std::string> sets;     // --set key=value
+  double time = -1;                  // --time, overrides time.end when >= 0
+  std::string out;                   // --out, default out/<scene stem>
+  int threads = 2;                   // --threads
+  bool quiet = false;                // no progress line
+};
+
+// Returns the process exit code: 0 done, 3 unstable (files complete, diagnosis printed).
+int runHeadless(const RunOptions& options);
+
+}  // namespace vibrobed::app

@@ -1,0 +1,82 @@
+// stats.csv / summary.json writers (issue: headless CLI). Rows are flushed one at a time, so an
+// interrupted or unstable run leaves only complete rows; JSON goes through a temp file.
+#include "app/run_output.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/analysis/bed_stats.h"
+
+namespace vibrobed::app {
+
+StatsWriter::StatsWriter(const std::string& path, const sim::Model& model) {
+  file_ = std::fopen(path.c_str(), "w");
+  if (!file_) throw std::runtime_error("cannot write " + path);
+  std::fprintf(file_, "t,box_z,kinetic_energy,rotational_energy,max_overlap_ratio");
+  for (const sim::Species& s : model.species) std::fprintf(file_, ",mean_height_%s", s.name.c_str());
+  std::fprintf(file_, ",h_rel,bed_height,bed_gap,neighbor_rebuilds\n");
+  std::fflush(file_);
+}
+
+StatsWriter::~StatsWriter() {
+  if (file_) std::fclose(file_);
+}
+
+void StatsWriter::writeRow(const sim::Model& model, const sim::State& state, const sim::Workspace& work) {
+  const sim::BedStats b = sim::computeBedStats(model, state);
+  std::fprintf(file_, "%.9g,%.9g,%.9g,%.9g,%.6g", b.time, b.boxZ, b.kineticEnergy, b.rotationalEnergy,
+               work.maxOverlapRatio);
+  for (double h : b.meanHeight) std::fprintf(file_, ",%.9g", h);
+  std::fprintf(file_, ",%.9g,%.9g,%.9g,%lld\n", b.hRel, b.bedHeight, b.bedBottom, work.neighbors.builds);
+  std::fflush(file_);
+  ++rows_;
+}
+
+std::string jsonEscape(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\', o += c;
+    else if (c == '\n') o += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
+    else o += c;
+  }
+  return o + "\"";
+}
+
+void JsonObject::add(const std::string& key, const std::string& value) { items_.push_back({key, jsonEscape(value)}); }
+void JsonObject::add(const std::string& key, double value) {
+  std::ostringstream s;
+  s.precision(10);
+  if (std::isfinite(value)) s << value;
+  else s << "null";  // never a NaN in an output file
+  items_.push_back({key, s.str()});
+}
+void JsonObject::add(const std::string& key, long long value) { items_.push_back({key, std::to_string(value)}); }
+void JsonObject::add(const std::string& key, bool value) { items_.push_back({key, value ? "true" : "false"}); }
+void JsonObject::addRaw(const std::string& key, const std::string& json) { items_.push_back({key, json}); }
+
+std::string JsonObject::str() const {
+  std::string o = "{\n";
+  for (size_t k = 0; k < items_.size(); ++k)
+    o += "  " + jsonEscape(items_[k].first) + ": " + items_[k].second + (k + 1 < items_.size() ? ",\n" : "\n");
+  return o + "}\n";
+}
+
+void JsonObject::write(const std::string& path) const { writeFileAtomically(path, str()); }
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out << text;
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace vibrobed::app

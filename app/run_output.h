@@ -1,0 +1,46 @@
+// Output files of `vibrobed run`: stats.csv (a complete row per output interval, flushed) and
+// summary.json (written atomically at the end, also after an instability).
+#pragma once
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "sim/model.h"
+#include "sim/state.h"
+#include "sim/workspace.h"
+
+namespace vibrobed::app {
+
+class StatsWriter {
+ public:
+  StatsWriter(const std::string& path, const sim::Model& model);  // throws std::runtime_error
+  ~StatsWriter();
+  void writeRow(const sim::Model& model, const sim::State& state, const sim::Workspace& work);
+  int rows() const { return rows_; }
+
+ private:
+  std::FILE* file_ = nullptr;
+  int rows_ = 0;
+};
+
+// A flat JSON object built key by key, written atomically (temp file + rename).
+class JsonObject {
+ public:
+  void add(const std::string& key, const std::string& value);
+  void add(const std::string& key, const char* value) { add(key, std::string(value)); }
+  void add(const std::string& key, double value);
+  void add(const std::string& key, long long value);
+  void add(const std::string& key, int value) { add(key, static_cast<long long>(value)); }
+  void add(const std::string& key, bool value);
+  void addRaw(const std::string& key, const std::string& json);  // value already JSON
+  std::string str() const;
+  void write(const std::string& path) const;
+
+ private:
+  std::vector<std::pair<std::string, std::string>> items_;
+};
+
+std::string jsonEscape(const std::string& s);
+void writeFileAtomically(const std::string& path, const std::string& text);
+
+}  // namespace vibrobed::app

@@ -1,0 +1,45 @@
+// Runtime checks after every gas step: NaN, overlap above the limit, particles escaping the box,
+// speeds no vibrated bed can reach (energy blow-up).
+#include "sim/check.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "sim/errors.h"
+
+namespace vibrobed::sim {
+
+namespace {
+std::string particleWhere(const State& s, int i) {
+  std::ostringstream o;
+  o << "particle " << s.id[i] << " at (" << s.position[i].x << ", " << s.position[i].y << ", " << s.position[i].z
+    << ") m";
+  return o.str();
+}
+}  // namespace
+
+void checkState(const Model& model, const State& state, const Workspace& work) {
+  if (work.maxOverlapRatio > model.maxOverlapLimit) {
+    std::ostringstream o;
+    o << "max overlap " << work.maxOverlapRatio << " d exceeds the limit " << model.maxOverlapLimit
+      << " d (stiffer springs or a smaller time step needed)";
+    throw Instability("overlap", "contact pass", state.time, o.str());
+  }
+  const double vMax = work.speedLimit;
+  for (int i = 0; i < state.nParticles; ++i) {
+    const Vec3& x = state.position[i];
+    const Vec3& v = state.velocity[i];
+    if (!std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z))
+      throw Instability("nan", particleWhere(state, i), state.time, "position or velocity is not finite");
+    if (norm2(v) > vMax * vMax) {
+      std::ostringstream o;
+      o << "speed " << norm(v) << " m/s exceeds the bound " << vMax << " m/s (energy blow-up)";
+      throw Instability("energy", particleWhere(state, i), state.time, o.str());
+    }
+    for (const Plane& p : model.planes)
+      if (dot(p.normal, x) - p.offset < -state.radius[i])
+        throw Instability("escape", particleWhere(state, i), state.time, "particle passed through wall " + p.name);
+  }
+}
+
+}  // namespace vibrobed::sim

@@ -1,0 +1,45 @@
+// The one contact law (STYLE.md §5), shared by particle-particle and particle-wall contacts:
+// linear spring-dashpot normal force, tangential spring with Coulomb cap (eqs. 2.2-2.5).
+#pragma once
+#include <cmath>
+
+#include "sim/model.h"
+#include "sim/vec3.h"
+
+namespace vibrobed::sim {
+
+struct ContactResult {
+  Vec3 force;       // on body a [N]
+  double normalForce;  // |F_n| [N]
+};
+
+// n: unit normal from a to b (eq. 2.3); overlap delta_n > 0; vRel: velocity of a's contact point
+// relative to b's; meff: reduced mass (eq. 2.9; m_a for walls, eq. 2.10). xi: tangential spring
+// (history), updated in place when `history` is true. Torque on a is cross(R_a n, force).
+inline ContactResult contactLaw(const PairParameters& p, const Vec3& n, double overlap, const Vec3& vRel, double meff,
+                                Vec3& xi, double dt, bool history) {
+  const double sqrtM = std::sqrt(meff);
+  const double vn = dot(vRel, n);
+  // eq. 2.2: F_n = -k_n delta e_n - eta_n v_n, eta_n = c_n sqrt(m_eff) (eq. 2.7)
+  const Vec3 fn = (-p.normalStiffness * overlap - p.normalDamping * sqrtM * vn) * n;
+  const double fnMag = norm(fn);
+  if (!history) return {fn, fnMag};
+  const Vec3 vt = vRel - vn * n;
+  // keep the spring in the tangent plane (rotate with the contact), then stretch it by v_t dt
+  const double xiOld = norm(xi);
+  xi -= dot(xi, n) * n;
+  const double xiNew = norm(xi);
+  if (xiNew > 0) xi *= xiOld / xiNew;
+  xi += dt * vt;
+  // eq. 2.4: F_t = -k_t xi - eta_t v_t; eq. 2.5: capped at mu |F_n| (sliding)
+  const double etaT = p.tangentialDamping * sqrtM;
+  Vec3 ft = -p.tangentialStiffness * xi - etaT * vt;
+  const double ftMag = norm(ft), cap = p.friction * fnMag;
+  if (ftMag > cap) {
+    ft = ftMag > 0 ? (cap / ftMag) * ft : Vec3{};
+    xi = (-1.0 / p.tangentialStiffness) * (ft + etaT * vt);  // spring consistent with the sliding force
+  }
+  return {fn + ft, fnMag};
+}
+
+}  // namespace vibrobed::sim

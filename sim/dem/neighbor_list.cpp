@@ -1,0 +1,241 @@
+// Neighbor search (thesis §2.2.5, eq. 2.21): cell list, half Verlet list in CSR form with the
+// tangential-spring history attached to its entries, spatial re-sort of particle memory.
+#include "sim/dem/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <omp.h>
+
+namespace vibrobed::sim {
+
+namespace {
+
+// a contact that had tangential history: (owner, partner) in current indices, owner < partner
+struct OldContact {
+  std::int32_t owner, partner;
+  Vec3 xi;
+};
+struct OldWall {
+  std::int32_t particle, plane;
+  Vec3 xi;
+};
+
+void buildCells(const Model& model, const State& state, Workspace& work) {
+  CellGrid& g = work.cells;
+  double rMax = 0;
+  for (int i = 0; i < state.nParticles; ++i) rMax = std::max(rMax, state.radius[i]);
+  const double reach = 2 * rMax + model.neighborSkin;
+  const Vec3 L = model.box.size;
+  // particles may sit slightly outside the box (extra planes, overlap): pad by one cell
+  g.cellSize = reach;
+  g.origin = {-reach, -reach, -reach};
+  g.nx = std::max(1, static_cast<int>((L.x + 2 * reach) / reach));
+  g.ny = std::max(1, static_cast<int>((L.y + 2 * reach) / reach));
+  g.nz = std::max(1, static_cast<int>((L.z + 2 * reach) / reach));
+  const int nCells = g.nx * g.ny * g.nz;
+  g.cellStart.assign(nCells + 1, 0);
+  g.cellOf.resize(state.nParticles);
+  const double inv = 1.0 / g.cellSize;
+  for (int i = 0; i < state.nParticles; ++i) {
+    const Vec3 p = state.position[i] - g.origin;
+    const int cx = std::clamp(static_cast<int>(p.x * inv), 0, g.nx - 1);
+    const int cy = std::clamp(static_cast<int>(p.y * inv), 0, g.ny - 1);
+    const int cz = std::clamp(static_cast<int>(p.z * inv), 0, g.nz - 1);
+    g.cellOf[i] = (cz * g.ny + cy) * g.nx + cx;
+    ++g.cellStart[g.cellOf[i] + 1];
+  }
+  for (int c = 0; c < nCells; ++c) g.cellStart[c + 1] += g.cellStart[c];
+  g.items.resize(state.nParticles);
+  std::vector<std::int32_t> fill(g.cellStart.begin(), g.cellStart.end() - 1);
+  for (int i = 0; i < state.nParticles; ++i) g.items[fill[g.cellOf[i]]++] = i;
+}
+
+template <typename T>
+void permute(std::vector<T>& v, const std::vector<std::int32_t>& order) {
+  std::vector<T> out(v.size());
+  for (size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v.swap(out);
+}
+
+// re-orders all per-particle arrays by cell (z-major), for cache locality
+void sortByCell(State& state, Workspace& work, std::vector<OldContact>& contacts, std::vector<OldWall>& walls) {
+  const std::vector<std::int32_t> order = work.cells.items;  // new index k holds old particle order[k]
+  std::vector<std::int32_t> newIndex(state.nParticles);
+  for (int k = 0; k < state.nParticles; ++k) newIndex[order[k]] = k;
+  permute(state.position, order);
+  permute(state.velocity, order);
+  permute(state.angularVelocity, order);
+  permute(state.force, order);
+  permute(state.torque, order);
+  permute(state.radius, order);
+  permute(state.invMass, order);
+  permute(state.invInertia, order);
+  permute(state.species, order);
+  permute(state.id, order);
+  for (OldContact& c : contacts) {
+    const std::int32_t a = newIndex[c.owner], b = newIndex[c.partner];
+    if (a < b) c.owner = a, c.partner = b;
+    else c.owner = b, c.partner = a, c.xi = -c.xi;  // the spring seen from the other particle
+  }
+  std::sort(contacts.begin(), contacts.end(),
+            [](const OldContact& x, const OldContact& y) { return x.owner != y.owner ? x.owner < y.owner : x.partner < y.partner; });
+  for (OldWall& w : walls) w.particle = newIndex[w.particle];
+  std::sort(walls.begin(), walls.end(),
+            [](const OldWall& x, const OldWall& y) { return x.particle != y.particle ? x.particle < y.particle : x.plane < y.plane; });
+  // cell items now refer to the new order
+  for (int k = 0; k < state.nParticles; ++k) work.cells.items[k] = k;
+  permute(work.cells.cellOf, order);
+}
+
+void buildPairs(const Model& model, const State& state, Workspace& work) {
+  NeighborList& nl = work.neighbors;
+  const CellGrid& g = work.cells;
+  const int n = state.nParticles;
+  const int nThreads = work.nThreads;
+  std::vector<std::vector<std::int32_t>> threadPartners(nThreads);
+  std::vector<std::vector<std::int32_t>> threadCounts(nThreads);
+  std::vector<int> chunkBegin(nThreads + 1);
+  for (int t = 0; t <= nThreads; ++t) chunkBegin[t] = static_cast<int>(static_cast<long long>(n) * t / nThreads);
+  const double skin = model.neighborSkin;
+#pragma omp parallel num_threads(nThreads)
+  {
+    const int t = omp_get_thread_num();
+    std::vector<std::int32_t>& out = threadPartners[t];
+    std::vector<std::int32_t>& counts = threadCounts[t];
+    out.clear();
+    counts.assign(chunkBegin[t + 1] - chunkBegin[t], 0);
+    for (int i = chunkBegin[t]; i < chunkBegin[t + 1]; ++i) {
+      const int c = g.cellOf[i];
+      const int cx = c % g.nx, cy = (c / g.nx) % g.ny, cz = c / (g.nx * g.ny);
+      const Vec3 pi = state.position[i];
+      const double ri = state.radius[i];
+      const bool fixedI = state.invMass[i] == 0;
+      const size_t first = out.size();
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int z = cz + dz;
+        if (z < 0 || z >= g.nz) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int y = cy + dy;
+          if (y < 0 || y >= g.ny) continue;
+          const int row = (z * g.ny + y) * g.nx;
+          const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, g.nx - 1);
+          // cells x0..x1 of this row are contiguous in `items`
+          for (int k = g.cellStart[row + x0]; k < g.cellStart[row + x1 + 1]; ++k) {
+            const int j = g.items[k];
+            if (j <= i) continue;
+            if (fixedI && state.invMass[j] == 0) continue;  // two glued particles never interact
+            const double cut = ri + state.radius[j] + skin;
+            if (norm2(state.position[j] - pi) < cut * cut) out.push_back(j);
+          }
+        }
+      }
+      std::sort(out.begin() + first, out.end());
+      counts[i - chunkBegin[t]] = static_cast<std::int32_t>(out.size() - first);
+    }
+  }
+  nl.start.assign(n + 1, 0);
+  nl.partner.clear();
+  for (int t = 0; t < nThreads; ++t) {
+    for (int k = 0; k < static_cast<int>(threadCounts[t].size()); ++k)
+      nl.start[chunkBegin[t] + k + 1] = threadCounts[t][k];
+    nl.partner.insert(nl.partner.end(), threadPartners[t].begin(), threadPartners[t].end());
+  }
+  for (int i = 0; i < n; ++i) nl.start[i + 1] += nl.start[i];
+  // owner ranges per thread balanced on entries (the contact loop's static partition)
+  nl.threadBegin.assign(nThreads + 1, n);
+  nl.threadBegin[0] = 0;
+  const long long total = nl.start[n];
+  int i = 0;
+  for (int t = 1; t < nThreads; ++t) {
+    const long long target = total * t / nThreads;
+    while (i < n && nl.start[i] < target) ++i;
+    nl.threadBegin[t] = i;
+  }
+}
+
+void buildWalls(const Model& model, const State& state, Workspace& work) {
+  WallList& wl = work.walls;
+  wl.particle.clear();
+  wl.plane.clear();
+  for (int i = 0; i < state.nParticles; ++i) {
+    if (state.invMass[i] == 0) continue;
+    for (int p = 0; p < static_cast<int>(model.planes.size()); ++p) {
+      const Plane& pl = model.planes[p];
+      if (dot(pl.normal, state.position[i]) - pl.offset < state.radius[i] + model.neighborSkin) {
+        wl.particle.push_back(i);
+        wl.plane.push_back(p);
+      }
+    }
+  }
+}
+
+std::vector<OldContact> collectHistory(const Workspace& work) {
+  std::vector<OldContact> out;
+  const NeighborList& nl = work.neighbors;
+  if (nl.history.empty()) return out;
+  const int n = static_cast<int>(nl.start.size()) - 1;
+  for (int i = 0; i < n; ++i)
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k)
+      if (nl.history[k].x != 0 || nl.history[k].y != 0 || nl.history[k].z != 0)
+        out.push_back({i, nl.partner[k], nl.history[k]});
+  return out;
+}
+
+std::vector<OldWall> collectWallHistory(const Workspace& work) {
+  std::vector<OldWall> out;
+  const WallList& wl = work.walls;
+  for (size_t k = 0; k < wl.history.size(); ++k)
+    if (wl.history[k].x != 0 || wl.history[k].y != 0 || wl.history[k].z != 0)
+      out.push_back({wl.particle[k], wl.plane[k], wl.history[k]});
+  return out;
+}
+
+// the merge that carries the tangential springs across rebuilds: both sides sorted by (owner, partner)
+void restoreHistory(Workspace& work, const std::vector<OldContact>& contacts, const std::vector<OldWall>& walls) {
+  NeighborList& nl = work.neighbors;
+  nl.history.assign(nl.partner.size(), Vec3{});
+  for (const OldContact& c : contacts) {
+    const auto begin = nl.partner.begin() + nl.start[c.owner], end = nl.partner.begin() + nl.start[c.owner + 1];
+    const auto it = std::lower_bound(begin, end, c.partner);
+    if (it != end && *it == c.partner) nl.history[it - nl.partner.begin()] = c.xi;
+  }
+  WallList& wl = work.walls;
+  wl.history.assign(wl.particle.size(), Vec3{});
+  size_t k = 0;
+  for (const OldWall& w : walls) {
+    while (k < wl.particle.size() && (wl.particle[k] < w.particle || (wl.particle[k] == w.particle && wl.plane[k] < w.plane))) ++k;
+    if (k < wl.particle.size() && wl.particle[k] == w.particle && wl.plane[k] == w.plane) wl.history[k] = w.xi;
+  }
+}
+
+}  // namespace
+
+double maxDisplacementSinceBuild(const State& state, const Workspace& work) {
+  const std::vector<Vec3>& ref = work.neighbors.positionAtBuild;
+  double m2 = 0;
+  for (int i = 0; i < state.nParticles; ++i) m2 = std::max(m2, norm2(state.position[i] - ref[i]));
+  return std::sqrt(m2);
+}
+
+bool updateNeighborList(const Model& model, State& state, Workspace& work, bool force) {
+  NeighborList& nl = work.neighbors;
+  if (!force && nl.valid && static_cast<int>(nl.positionAtBuild.size()) == state.nParticles &&
+      maxDisplacementSinceBuild(state, work) <= 0.5 * model.neighborSkin)
+    return false;
+  std::vector<OldContact> contacts = model.tangentialHistory ? collectHistory(work) : std::vector<OldContact>{};
+  std::vector<OldWall> walls = model.tangentialHistory ? collectWallHistory(work) : std::vector<OldWall>{};
+  buildCells(model, state, work);
+  if (model.sortEveryRebuilds > 0 && nl.builds % model.sortEveryRebuilds == 0) sortByCell(state, work, contacts, walls);
+  buildPairs(model, state, work);
+  buildWalls(model, state, work);
+  if (model.tangentialHistory) restoreHistory(work, contacts, walls);
+  else nl.history.clear(), work.walls.history.clear();
+  nl.positionAtBuild = state.position;
+  nl.valid = true;
+  ++nl.builds;
+  return true;
+}
+
+}  // namespace vibrobed::sim

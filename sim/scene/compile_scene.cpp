@@ -1,0 +1,303 @@
+// Scene -> Model + State (STYLE.md §1). Every scene key is read here (docs/scenes.md lists them);
+// pair parameters follow thesis eqs. 2.7-2.9 and 2.18, the time step eq. 2.20.
+#include "sim/scene/compile_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "sim/dem/packing.h"
+
+namespace vibrobed::sim {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// -2 ln e / sqrt(pi^2 + ln^2 e), the damping factor of eqs. 2.7-2.8 (-> 2 for e -> 0)
+double dampingFactor(double e) {
+  if (e <= 0) return 2.0;
+  const double l = std::log(e);
+  return -2.0 * l / std::sqrt(M_PI * M_PI + l * l);
+}
+
+double particleMass(double density, double radius) { return density * 4.0 / 3.0 * M_PI * radius * radius * radius; }
+
+struct ContactInput {
+  double en, et, mu;
+};
+
+void readSpecies(SceneReader& r, Model& m) {
+  const size_t n = r.arraySize("species");
+  if (n == 0) throw r.error("species", "1 to " + std::to_string(kMaxSpecies) + " [[species]] tables", "a scene needs at least one species");
+  if (n > static_cast<size_t>(kMaxSpecies)) throw r.error("species", "at most " + std::to_string(kMaxSpecies), "too many species");
+  for (size_t s = 0; s < n; ++s) {
+    const std::string k = "species[" + std::to_string(s) + "].";
+    Species sp;
+    sp.name = r.text(k + "name", "species" + std::to_string(s));
+    for (const Species& other : m.species)
+      if (other.name == sp.name) throw r.error(k + "name", "unique names", "duplicate species name \"" + sp.name + "\"");
+    sp.density = r.number(k + "density", 2525, Range::positive(1e5, "kg/m^3"));
+    sp.radius = r.number(k + "radius", 55e-6, Range::positive(1.0, "m"));
+    sp.radiusSigma = r.number(k + "radius_sigma", 0, Range::closed(0, 0.3 * sp.radius, "m (<= 0.3 radius)"));
+    const double cut = r.number(k + "radius_truncation", 2.5, Range::closed(0.5, 4, "sigmas"));
+    sp.radiusMin = sp.radius - cut * sp.radiusSigma;
+    sp.radiusMax = sp.radius + cut * sp.radiusSigma;
+    sp.count = r.integer(k + "count", 0, Range::closed(0, 5e6));
+    const auto c = r.numbers(k + "color", {0.8, 0.8, 0.8}, 3, Range::closed(0, 1));
+    sp.color = {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2])};
+    m.species.push_back(sp);
+  }
+  m.nSpecies = static_cast<int>(n);
+}
+
+int speciesIndex(SceneReader& r, const Model& m, const std::string& key, const std::string& name) {
+  std::string names;
+  for (int s = 0; s < m.nSpecies; ++s) {
+    if (m.species[s].name == name) return s;
+    names += (names.empty() ? "" : " | ") + m.species[s].name;
+  }
+  throw r.error(key, names, "unknown species \"" + name + "\"");
+}
+
+void readContacts(SceneReader& r, Model& m) {
+  const double kn = r.number("contact.normal_stiffness", 20.0, Range::positive(1e9, "N/m"));
+  const double ktGiven = r.number("contact.tangential_stiffness", 0, Range::nonNegative(1e9, "N/m (0 = eq. 2.18)"));
+  const Range unit = Range::closed(0, 1);
+  ContactInput pp{r.number("contact.restitution_normal", 0.97, unit), r.number("contact.restitution_tangential", 0.33, unit),
+                  r.number("contact.friction", 0.1, Range::nonNegative(1000))};
+  ContactInput pw{r.number("contact.wall_restitution_normal", pp.en, unit),
+                  r.number("contact.wall_restitution_tangential", pp.et, unit),
+                  r.number("contact.wall_friction", pp.mu, Range::nonNegative(1000))};
+  std::vector<ContactInput> table(m.nSpecies * m.nSpecies, pp);
+  const size_t nOverride = r.arraySize("contact.pair");
+  for (size_t i = 0; i < nOverride; ++i) {
+    const std::string k = "contact.pair[" + std::to_string(i) + "].";
+    const auto names = r.texts(k + "species", {});
+    if (names.size() != 2) throw r.error(k + "species", "two species names", "a pair override names exactly two species");
+    const int a = speciesIndex(r, m, k + "species", names[0]), b = speciesIndex(r, m, k + "species", names[1]);
+    ContactInput c = table[a * m.nSpecies + b];
+    c.en = r.number(k + "restitution_normal", c.en, unit);
+    c.et = r.number(k + "restitution_tangential", c.et, unit);
+    c.mu = r.number(k + "friction", c.mu, Range::nonNegative(1000));
+    table[a * m.nSpecies + b] = table[b * m.nSpecies + a] = c;
+  }
+  m.pairs.clear();
+  for (const ContactInput& c : table) m.pairs.push_back(derivePair(kn, ktGiven, c.en, c.et, c.mu));
+  m.wallPairs.assign(m.nSpecies, derivePair(kn, ktGiven, pw.en, pw.et, pw.mu));
+  const size_t nWall = r.arraySize("contact.wall");
+  for (size_t i = 0; i < nWall; ++i) {
+    const std::string k = "contact.wall[" + std::to_string(i) + "].";
+    const int s = speciesIndex(r, m, k + "species", r.text(k + "species", ""));
+    ContactInput c = pw;
+    c.en = r.number(k + "restitution_normal", c.en, unit);
+    c.et = r.number(k + "restitution_tangential", c.et, unit);
+    c.mu = r.number(k + "friction", c.mu, Range::nonNegative(1000));
+    m.wallPairs[s] = derivePair(kn, ktGiven, c.en, c.et, c.mu);
+  }
+}
+
+void readBox(SceneReader& r, Model& m) {
+  const auto size = r.numbers("box.size", {8.25e-3, 0.65e-3, 10e-3}, 3, Range::positive(100, "m"));
+  m.box.size = {size[0], size[1], size[2]};
+  const std::vector<std::string> faces = {"x-", "x+", "y-", "y+", "z-", "z+"};
+  std::vector<std::string> walls = r.has("box.walls") ? r.texts("box.walls", faces) : faces;
+  const Vec3 L = m.box.size;
+  const Plane all[6] = {{{1, 0, 0}, 0, "x-"},  {{-1, 0, 0}, -L.x, "x+"}, {{0, 1, 0}, 0, "y-"},
+                        {{0, -1, 0}, -L.y, "y+"}, {{0, 0, 1}, 0, "z-"},  {{0, 0, -1}, -L.z, "z+"}};
+  m.planes.clear();
+  for (const Plane& p : all)
+    if (std::find(walls.begin(), walls.end(), p.name) != walls.end()) m.planes.push_back(p);
+  const size_t nExtra = r.arraySize("box.plane");
+  for (size_t i = 0; i < nExtra; ++i) {
+    const std::string k = "box.plane[" + std::to_string(i) + "].";
+    const auto point = r.numbers(k + "point", {0, 0, 0}, 3, Range::closed(-100, 100, "m"));
+    const auto normal = r.numbers(k + "normal", {0, 0, 1}, 3, Range::closed(-1, 1));
+    const Vec3 n{normal[0], normal[1], normal[2]};
+    const double len = norm(n);
+    if (len < 1e-9) throw r.error(k + "normal", "a non-zero vector", "the plane normal is zero");
+    Plane p{(1.0 / len) * n, 0, "plane " + std::to_string(i)};
+    p.offset = dot(p.normal, Vec3{point[0], point[1], point[2]});
+    m.planes.push_back(p);
+  }
+}
+
+void readVibration(SceneReader& r, Model& m) {
+  const double g = r.number("physics.gravity", 9.81, Range::nonNegative(1000, "m/s^2"));
+  m.gravity = {0, 0, -g};
+  m.vibration.frequency = r.number("vibration.frequency", 0, Range::nonNegative(1e4, "Hz"));
+  const bool hasA = r.has("vibration.amplitude"), hasG = r.has("vibration.gamma");
+  if (hasA && hasG) throw r.error("vibration.gamma", "either amplitude or gamma", "give the amplitude or Gamma, not both");
+  if (hasG) {
+    const double gamma = r.number("vibration.gamma", 0, Range::nonNegative(100));
+    const double w = m.vibration.omega();
+    if (gamma > 0 && w == 0) throw r.error("vibration.frequency", "(0, 1e4] Hz", "Gamma > 0 needs a frequency");
+    if (g == 0 && gamma > 0) throw r.error("vibration.gamma", "amplitude instead", "Gamma is undefined without gravity");
+    m.vibration.amplitude = w > 0 ? gamma * g / (w * w) : 0;  // eq. 2.24
+  } else {
+    m.vibration.amplitude = r.number("vibration.amplitude", 0, Range::nonNegative(0.1, "m"));
+  }
+  m.vibration.startTime = 0;
+}
+
+void readGluedWalls(SceneReader& r, Model& m, State& st, PackingOptions& pack) {
+  pack.regionLo = {0, 0, 0};
+  pack.regionHi = m.box.size;
+  if (!r.has("box.rough_walls")) return;
+  const std::vector<std::string> faces = r.texts("box.rough_walls.faces", {"x-", "x+", "y-", "y+"});
+  const int s = speciesIndex(r, m, "box.rough_walls.species", r.text("box.rough_walls.species", m.species[0].name));
+  const double radius = r.number("box.rough_walls.radius", m.species[s].radius, Range::positive(1.0, "m"));
+  const double spacing = r.number("box.rough_walls.spacing", 2 * radius, Range::closed(2 * radius, 1.0, "m (>= 2 radius)"));
+  const double height = r.number("box.rough_walls.height", m.box.size.z, Range::positive(m.box.size.z, "m"));
+  const Vec3 L = m.box.size;
+  for (const std::string& f : faces) {
+    const bool isX = f[0] == 'x';
+    const double across = isX ? L.y : L.x;  // the wall's horizontal extent
+    const int nColumns = std::max(1, static_cast<int>(std::floor(across / spacing + 1e-9)));
+    const double margin = (across - (nColumns - 1) * spacing) / 2;  // centred columns
+    const int nRows = static_cast<int>(std::floor((height - radius) / spacing + 1e-9)) + 1;
+    // cubic stacking: centres one radius off the face (beads touch the wall), thesis ch. 3
+    const double normalPos = f[1] == '-' ? radius : (isX ? L.x : L.y) - radius;
+    for (int c = 0; c < nColumns; ++c)
+      for (int k = 0; k < nRows; ++k) {
+        const double t = margin + c * spacing, z = radius + k * spacing;
+        const Vec3 p = isX ? Vec3{normalPos, t, z} : Vec3{t, normalPos, z};
+        appendParticle(st, p, radius, m.species[s].density, s, true);
+      }
+    const double layer = 2 * radius;
+    if (f == "x-") pack.regionLo.x = layer;
+    if (f == "x+") pack.regionHi.x = L.x - layer;
+    if (f == "y-") pack.regionLo.y = layer;
+    if (f == "y+") pack.regionHi.y = L.y - layer;
+  }
+}
+
+}  // namespace
+
+PairParameters derivePair(double kn, double ktGiven, double en, double et, double mu) {
+  PairParameters p;
+  p.normalStiffness = kn;
+  // eq. 2.18: equal normal and tangential contact times; m_eff / m'_eff = 7/2 (eq. 2.9)
+  const double ln = en > 0 ? std::log(en) : 0, lt = et > 0 ? std::log(et) : 0;
+  p.tangentialStiffness = ktGiven > 0 ? ktGiven : kn * (2.0 / 7.0) * (M_PI * M_PI + lt * lt) / (M_PI * M_PI + ln * ln);
+  p.normalDamping = dampingFactor(en) * std::sqrt(kn);                               // eq. 2.7
+  p.tangentialDamping = dampingFactor(et) * std::sqrt(p.tangentialStiffness * 2.0 / 7.0);  // eq. 2.8 with m'_eff
+  p.friction = mu;
+  p.restitutionNormal = en;
+  p.restitutionTangential = et;
+  return p;
+}
+
+double contactDuration(double kn, double e, double meff) {
+  const double l = e > 0 ? std::log(e) : 0;
+  return std::sqrt((M_PI * M_PI + l * l) / (kn / meff));  // eq. 2.18
+}
+
+double shortestContactTime(const Model& m, bool smallest) {
+  double t = 1e300;
+  for (int a = 0; a < m.nSpecies; ++a) {
+    const Species& A = m.species[a];
+    const double ma = particleMass(A.density, smallest ? A.radiusMin : A.radius);
+    for (int b = a; b < m.nSpecies; ++b) {
+      const Species& B = m.species[b];
+      const double mb = particleMass(B.density, smallest ? B.radiusMin : B.radius);
+      const PairParameters& p = m.pair(a, b);
+      t = std::min(t, contactDuration(p.normalStiffness, p.restitutionNormal, ma * mb / (ma + mb)));
+    }
+    const PairParameters& w = m.wallPairs[a];
+    t = std::min(t, contactDuration(w.normalStiffness, w.restitutionNormal, ma));  // eq. 2.10
+  }
+  return t;
+}
+
+double minimumStepsPerContact(const Model& m) { return shortestContactTime(m, true) / m.particleTimeStep; }
+
+void finalizeTimeStep(Model& m, double requested, const std::string& key) {
+  m.contactTime = shortestContactTime(m, false);
+  double dt = requested > 0 ? requested : m.contactTime / m.stepsPerContact;  // eq. 2.20
+  const double limit = shortestContactTime(m, true) / kMinStepsPerContact;
+  if (dt > limit) {
+    if (requested > 0)
+      throw SceneError("", key, 0, "<= " + fmt(limit) + " s",
+                       "time step " + fmt(dt) + " s gives fewer than 5 steps per contact for the lightest pair");
+    dt = limit;
+  }
+  // fit a whole number of particle steps into each gas step DT (fig. 2.13)
+  if (m.gasTimeStep > 0) {
+    m.particleStepsPerGasStep = std::max(1, static_cast<int>(std::ceil(m.gasTimeStep / dt - 1e-9)));
+    dt = m.gasTimeStep / m.particleStepsPerGasStep;
+  } else {
+    m.particleStepsPerGasStep = 1;
+  }
+  m.particleTimeStep = dt;
+  m.stepsPerContact = m.contactTime / dt;
+  bool anyFriction = false;
+  for (const PairParameters& p : m.pairs) anyFriction = anyFriction || p.friction > 0;
+  for (const PairParameters& p : m.wallPairs) anyFriction = anyFriction || p.friction > 0;
+  m.tangentialHistory = anyFriction;
+}
+
+Compiled compileScene(const Scene& scene) {
+  SceneReader r(scene);
+  Compiled c;
+  Model& m = c.model;
+  State& st = c.state;
+  m.sourcePath = scene.path;
+  m.name = r.text("scene.name", scene.path.empty() ? "inline" : scene.path);
+  r.text("scene.description", "");
+  m.seed = static_cast<unsigned long long>(r.integer("scene.seed", 1, Range::closed(0, 2147483647)));
+
+  readSpecies(r, m);
+  readContacts(r, m);
+  readBox(r, m);
+  readVibration(r, m);
+
+  const std::string scheme = r.choice("time.integrator", "first-order", {"first-order", "verlet"});
+  m.integrator = scheme == "verlet" ? Integrator::VelocityVerlet : Integrator::FirstOrder;
+  m.stepsPerContact = r.number("time.steps_per_contact", 10, Range::closed(kMinStepsPerContact, 1000));
+  const double requestedDt = r.number("time.particle_step", 0, Range::nonNegative(1, "s (0 = from steps_per_contact)"));
+  m.endTime = r.number("time.end", 1.0, Range::nonNegative(1e6, "s"));
+  m.outputInterval = r.number("output.interval", 0.01, Range::positive(1e6, "s"));
+  m.gasTimeStep = 0;
+
+  double rMaxAll = 0, rMinAll = 1e300;
+  for (const Species& s : m.species) rMaxAll = std::max(rMaxAll, s.radiusMax), rMinAll = std::min(rMinAll, s.radiusMin);
+  m.neighborSkin = r.number("neighbor.skin", 0.2 * rMaxAll, Range::positive(10 * rMaxAll, "m"));
+  m.sortEveryRebuilds = r.integer("neighbor.sort_every", 20, Range::closed(0, 1e6));
+  m.maxOverlapLimit = r.number("check.max_overlap", 0.05, Range::closed(1e-4, 0.5, "fraction of d"));
+
+  PackingOptions pack;
+  readGluedWalls(r, m, st, pack);
+  pack.layered = r.choice("packing.mode", "mixed", {"mixed", "layered"}) == "layered";
+  pack.candidates = r.integer("packing.candidates", 8, Range::closed(1, 64));
+  m.settleTime = r.number("packing.settle_time", 0.0, Range::nonNegative(100, "s"));
+  const double vibStart = r.number("vibration.start_time", 0.0, Range::nonNegative(1e6, "s"));
+  r.checkAllKeysUsed();
+
+  if (m.vibration.amplitude > 0 && 2 * m.vibration.amplitude > m.box.size.z)
+    throw r.error("vibration.amplitude", "<= " + fmt(m.box.size.z / 2) + " m", "the plate stroke 2A is larger than the box");
+  try {
+    finalizeTimeStep(m, requestedDt, "time.particle_step");
+  } catch (const SceneError& e) {
+    throw r.error(e.key, e.allowed, e.detail);
+  }
+
+  const int failed = depositParticles(m, pack, st);
+  if (failed > 0) {
+    int total = 0;
+    for (const Species& s : m.species) total += s.count;
+    throw r.error("species", "fewer particles or a taller box",
+                  std::to_string(failed) + " of " + std::to_string(total) + " particles do not fit in the box (" +
+                      fmt(m.box.size.x) + " x " + fmt(m.box.size.y) + " x " + fmt(m.box.size.z) + " m)");
+  }
+  // the run starts settling at t = -settle_time; the vibration starts at vibration.start_time >= 0
+  m.vibration.startTime = vibStart;
+  st.time = -m.settleTime;
+  return c;
+}
+
+}  // namespace vibrobed::sim

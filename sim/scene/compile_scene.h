@@ -1,0 +1,41 @@
+// compileScene: Scene (parsed TOML) -> immutable Model + initial State (STYLE.md §1).
+// Pair parameters (eqs. 2.7-2.9, 2.18) and the time step (eq. 2.20) are derived here once.
+#pragma once
+#include <string>
+
+#include "sim/model.h"
+#include "sim/scene/scene.h"
+#include "sim/state.h"
+
+namespace vibrobed::sim {
+
+struct Compiled {
+  Model model;
+  State state;
+};
+
+// Reads every key (SceneError on unknown / wrong type / out of range / impossible), builds the
+// packing. Throws SceneError; never returns a Model that cannot be stepped.
+Compiled compileScene(const Scene& scene);
+
+// Derives k_t (eq. 2.18, or the given value), c_n, c_t (eqs. 2.7-2.9) from k_n, e_n, e_t.
+PairParameters derivePair(double normalStiffness, double tangentialStiffness, double restitutionNormal,
+                          double restitutionTangential, double friction);
+
+// Contact duration of a linear spring-dashpot with k and e on reduced mass m_eff (eq. 2.18 left side).
+double contactDuration(double normalStiffness, double restitution, double reducedMass);
+
+// Shortest normal contact time over all species pairs and species-wall pairs. With `smallest`,
+// the truncated smallest radius of each species is used (the stability limit), else the mean.
+double shortestContactTime(const Model& model, bool smallest);
+
+// Re-derives pair tables and Delta t after a change of k_n / e / mu / species (applyControls,
+// compileScene). `requestedStep` 0 = automatic from K_N. Throws SceneError(key) if unstable.
+void finalizeTimeStep(Model& model, double requestedStep, const std::string& key);
+
+// The smallest number of steps per contact any pair can see with the model's Delta t.
+double minimumStepsPerContact(const Model& model);
+
+constexpr double kMinStepsPerContact = 5.0;  // van der Hoef et al. (thesis §2.2.4)
+
+}  // namespace vibrobed::sim

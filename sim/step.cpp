@@ -1,0 +1,101 @@
+// step(): the stages of one gas step DT in the thesis order (fig. 2.13, appendix C).
+//  1. for each particle sub-step Delta t (particleStepsPerGasStep of them):
+//     a. neighbor list, rebuilt when a particle moved more than half the skin (eq. 2.21)
+//     b. body forces m (g - a_box(t)) in the box frame (eq. 2.1)
+//     c. contact forces, particle-particle (eqs. 2.2-2.9) and particle-wall (eq. 2.10)
+//     d. gas drag and pressure-gradient force (eqs. 2.11-2.13), when the gas is enabled
+//     e. integration (eqs. 2.15-2.17, or velocity Verlet)
+//  2. void fraction (eq. 2.14) and the gas solve over DT (eqs. 2.25-2.38), when the gas is enabled
+//  3. checkState: NaN, overlap, escape, energy
+#include "sim/step.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "sim/check.h"
+#include "sim/dem/forces.h"
+#include "sim/dem/integrate.h"
+#include "sim/dem/neighbor_list.h"
+
+namespace vibrobed::sim {
+
+namespace {
+
+constexpr int kParticlesPerThread = 2000;
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point& t0) {
+  const Clock::time_point t1 = Clock::now();
+  const double s = std::chrono::duration<double>(t1 - t0).count();
+  t0 = t1;
+  return s;
+}
+
+void computeForces(const Model& model, State& state, Workspace& work, Clock::time_point& t0) {
+  Profile& prof = work.profile;
+  if (updateNeighborList(model, state, work)) ++prof.rebuilds;
+  prof.neighborList += since(t0);
+  clearForcesAddBody(model, state);
+  prof.bodyForces += since(t0);
+  addContactForces(model, state, work);
+  prof.contacts += since(t0);
+  addWallForces(model, state, work);
+  prof.walls += since(t0);
+}
+
+}  // namespace
+
+void prepareWorkspace(const Model& model, State& state, Workspace& work, int nThreads) {
+  work = Workspace{};
+  // small systems gain nothing from threads (fork/join costs more than the work)
+  work.nThreads = std::max(1, std::min(nThreads, state.nParticles / kParticlesPerThread));
+  // a speed no run reaches: 100 x (fastest initial particle + plate speed + free fall over the box)
+  double v0 = 0;
+  for (const Vec3& v : state.velocity) v0 = std::max(v0, norm(v));
+  const double vPlate = model.vibration.amplitude * model.vibration.omega();
+  work.speedLimit = 100.0 * (v0 + vPlate + std::sqrt(2 * norm(model.gravity) * model.box.size.z) + 1e-3);
+  updateNeighborList(model, state, work, true);
+}
+
+void step(const Model& model, State& state, Workspace& work) {
+  Profile& prof = work.profile;
+  Clock::time_point start = Clock::now(), t0 = start;
+  for (int sub = 0; sub < model.particleStepsPerGasStep; ++sub) {
+    if (model.integrator == Integrator::FirstOrder) {
+      computeForces(model, state, work, t0);
+      integrateParticles(model, state, work);
+      state.time += model.particleTimeStep;
+    } else {
+      if (!work.forcesValid) computeForces(model, state, work, t0);
+      verletKickDrift(model, state, work);
+      state.time += model.particleTimeStep;
+      computeForces(model, state, work, t0);
+      verletKick(model, state, work);
+      work.forcesValid = true;
+    }
+    prof.integrate += since(t0);
+    ++state.step;
+    ++prof.steps;
+  }
+  checkState(model, state, work);
+  prof.check += since(t0);
+  prof.total += std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+unsigned long long stateHash(const State& state) {
+  // FNV-1a over the raw bytes of the particle arrays
+  unsigned long long h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, size_t bytes) {
+    const unsigned char* p = static_cast<const unsigned char*>(data);
+    for (size_t k = 0; k < bytes; ++k) h = (h ^ p[k]) * 1099511628211ull;
+  };
+  mix(state.position.data(), state.position.size() * sizeof(Vec3));
+  mix(state.velocity.data(), state.velocity.size() * sizeof(Vec3));
+  mix(state.angularVelocity.data(), state.angularVelocity.size() * sizeof(Vec3));
+  mix(state.id.data(), state.id.size() * sizeof(std::int32_t));
+  return h;
+}
+
+}  // namespace vibrobed::sim

@@ -1,0 +1,93 @@
+// step(): determinism (same scene, same threads -> identical state hash) and the neighbor list
+// against brute force, including history carried through rebuilds and re-sorts.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "sim/dem/neighbor_list.h"
+#include "support/fixture.h"
+
+using namespace vibrobed;
+
+namespace {
+const char* kBed = R"(
+[box]
+size = [1.65e-3, 0.65e-3, 5e-3]
+[[species]]
+name = "bronze"
+density = 8900
+radius = 55e-6
+radius_sigma = 7.5e-6
+count = 500
+[[species]]
+name = "glass"
+density = 2525
+radius = 55e-6
+radius_sigma = 7.5e-6
+count = 1500
+[vibration]
+frequency = 55
+amplitude = 0.9e-3
+[neighbor]
+sort_every = 3
+)";
+}
+
+TEST(Step, DeterministicForFixedThreadCount) {
+  for (int threads : {1, 2}) {
+    unsigned long long hash[2];
+    for (int run = 0; run < 2; ++run) {
+      sim::Compiled c = test::compileInline(kBed);
+      sim::Workspace work;
+      sim::prepareWorkspace(c.model, c.state, work, threads);
+      for (int k = 0; k < 1000; ++k) sim::step(c.model, c.state, work);
+      hash[run] = sim::stateHash(c.state);
+    }
+    std::printf("determinism, %d thread(s): hash %016llx / %016llx\n", threads, hash[0], hash[1]);
+    EXPECT_EQ(hash[0], hash[1]);
+  }
+}
+
+TEST(Step, NeighborListHoldsEveryContact) {
+  sim::Compiled c = test::compileInline(kBed);
+  sim::Workspace work;
+  sim::prepareWorkspace(c.model, c.state, work, 2);
+  for (int k = 0; k < 2000; ++k) {
+    sim::step(c.model, c.state, work);
+    if (k % 250 != 0) continue;
+    // every overlapping pair must be in the half list
+    const sim::State& s = c.state;
+    const sim::NeighborList& nl = work.neighbors;
+    for (int i = 0; i < s.nParticles; ++i)
+      for (int j = i + 1; j < s.nParticles; ++j) {
+        if (sim::norm(s.position[i] - s.position[j]) >= s.radius[i] + s.radius[j]) continue;
+        bool found = false;
+        for (int e = nl.start[i]; e < nl.start[i + 1]; ++e) found = found || nl.partner[e] == j;
+        ASSERT_TRUE(found) << "pair " << i << "," << j << " missing at step " << k;
+      }
+  }
+  std::printf("neighbor list: %lld builds in 2000 steps, %zu entries\n", work.neighbors.builds, work.neighbors.partner.size());
+}
+
+TEST(Step, TangentialHistorySurvivesRebuildsAndResorts) {
+  // the same bed stepped with lists rebuilt (and re-sorted) every step must follow the normal run
+  sim::Compiled a = test::compileInline(kBed);
+  sim::Compiled b = a;
+  b.model.sortEveryRebuilds = 1;
+  sim::Workspace wa, wb;
+  sim::prepareWorkspace(a.model, a.state, wa, 1);
+  sim::prepareWorkspace(b.model, b.state, wb, 1);
+  for (int k = 0; k < 300; ++k) {
+    sim::step(a.model, a.state, wa);
+    sim::updateNeighborList(b.model, b.state, wb, true);
+    sim::step(b.model, b.state, wb);
+  }
+  double worst = 0;
+  for (int i = 0; i < a.state.nParticles; ++i) {
+    const int j = test::indexOf(b.state, a.state.id[i]);
+    worst = std::max(worst, sim::norm(a.state.velocity[i] - b.state.velocity[j]));
+  }
+  std::printf("history carry-over: max velocity difference after 300 steps = %.3e m/s (%lld vs %lld builds)\n", worst,
+              wa.neighbors.builds, wb.neighbors.builds);
+  EXPECT_LT(worst, 1e-9);
+}
