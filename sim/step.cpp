@@ -15,9 +15,12 @@
 #include <cstring>
 
 #include "sim/check.h"
+#include "sim/coupling/drag.h"
+#include "sim/coupling/void_fraction.h"
 #include "sim/dem/forces.h"
 #include "sim/dem/integrate.h"
 #include "sim/dem/neighbor_list.h"
+#include "sim/gas/flow_solver.h"
 
 namespace vibrobed::sim {
 
@@ -43,6 +46,10 @@ void computeForces(const Model& model, State& state, Workspace& work, Clock::tim
   prof.contacts += since(t0);
   addWallForces(model, state, work);
   prof.walls += since(t0);
+  if (model.gas.enabled) {
+    addDragForces(model, state, work);  // eqs. 2.11-2.13 and -V grad p, held over the gas step
+    prof.drag += since(t0);
+  }
 }
 
 }  // namespace
@@ -78,6 +85,13 @@ void step(const Model& model, State& state, Workspace& work) {
     prof.integrate += since(t0);
     ++state.step;
     ++prof.steps;
+  }
+  if (model.gas.enabled) {
+    computeVoidFraction(model, state, work);  // eq. 2.14, and the drag coefficients onto the faces
+    prof.voidFraction += since(t0);
+    solveGas(model, state, work);             // eqs. 2.25-2.38 over [t - DT, t]
+    prof.gas += since(t0);
+    ++prof.gasSteps;
   }
   checkState(model, state, work);
   prof.check += since(t0);

@@ -74,6 +74,17 @@ void sortByCell(State& state, Workspace& work, std::vector<OldContact>& contacts
   permute(state.invInertia, order);
   permute(state.species, order);
   permute(state.id, order);
+  // gas coupling data held over the current gas step (coupling/drag.cpp)
+  GasState& gas = state.gas;
+  auto permuteIfSized = [&](auto& v) {
+    if (static_cast<int>(v.size()) == state.nParticles) permute(v, order);
+  };
+  permuteIfSized(gas.dragCoefficient);
+  permuteIfSized(gas.couplingPosition);
+  permuteIfSized(gas.couplingVelocity);
+  permuteIfSized(gas.particleForce);
+  permuteIfSized(gas.particleDrag);
+  work.gas.particleWeights.start.clear();  // rebuilt from couplingPosition when next needed
   for (OldContact& c : contacts) {
     const std::int32_t a = newIndex[c.owner], b = newIndex[c.partner];
     if (a < b) c.owner = a, c.partner = b;

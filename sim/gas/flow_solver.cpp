@@ -223,7 +223,7 @@ void solveGas(const Model& model, State& state, Workspace& work) {
   // the faces that carry mass and the matrix pattern, once per grid
   if (w.matrix.rows() != nc) {
     w.matrix.resize(nc, nc);
-    w.patternAnalyzed = false;
+    w.solver.ldlt.reset();
     w.flowFaces.clear();
   }
   if (w.flowFaces.empty()) {
@@ -287,13 +287,13 @@ void solveGas(const Model& model, State& state, Workspace& work) {
       }
     }
     w.matrix.setFromTriplets(w.triplets.begin(), w.triplets.end());
-    if (!w.patternAnalyzed) {
-      w.solver.analyzePattern(w.matrix);
-      w.patternAnalyzed = true;
+    if (!w.solver.ldlt) {
+      w.solver.ldlt = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>();
+      w.solver.ldlt->analyzePattern(w.matrix);
     }
-    w.solver.factorize(w.matrix);
+    w.solver.ldlt->factorize(w.matrix);
     w.rhs = -Eigen::Map<const Eigen::VectorXd>(w.defect.data(), nc);
-    w.correction = w.solver.solve(w.rhs);
+    w.correction = w.solver.ldlt->solve(w.rhs);
     for (int c = 0; c < nc; ++c) p[c] += w.correction[c];
   }
 

@@ -2,6 +2,7 @@
 // pressure-correction scheme and the sparse pressure system with its symbolic factorization.
 #pragma once
 #include <array>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Sparse>
@@ -36,6 +37,19 @@ struct GasParticleWeights {
   std::vector<double> weight;  // (entries) sum per particle = 1
 };
 
+// Eigen's LDLT cannot be copied; a copied or reset workspace starts with no factorization
+struct PressureSolver {
+  std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> ldlt;
+  PressureSolver() = default;
+  PressureSolver(const PressureSolver&) {}
+  PressureSolver(PressureSolver&&) noexcept = default;
+  PressureSolver& operator=(const PressureSolver&) {
+    ldlt.reset();
+    return *this;
+  }
+  PressureSolver& operator=(PressureSolver&&) noexcept = default;
+};
+
 struct GasWorkspace {
   std::vector<GasCellCoupling> cellCoupling;  // (cells) mapDragToGrid / addDragForces
   GasParticleWeights particleWeights;         // computeVoidFraction
@@ -49,9 +63,8 @@ struct GasWorkspace {
   std::vector<double> defect;            // def_c of eq. 2.38 [kg/m^3]
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::SparseMatrix<double> matrix;    // d def / d p (symmetric positive definite)
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  PressureSolver solver;                 // symbolic analysis once per grid, numeric each iteration
   Eigen::VectorXd rhs, correction;
-  bool patternAnalyzed = false;
   double seconds = 0;                    // wall time in solveGas [s], for the cells/s figure
   long long cellUpdates = 0;             // cells x gas steps done in `seconds`
 };

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "sim/coupling/drag.h"
 #include "sim/dem/packing.h"
+#include "sim/gas/compile_gas.h"
 
 namespace vibrobed::sim {
 
@@ -262,7 +264,8 @@ Compiled compileScene(const Scene& scene) {
   const double requestedDt = r.number("time.particle_step", 0, Range::nonNegative(1, "s (0 = from steps_per_contact)"));
   m.endTime = r.number("time.end", 1.0, Range::nonNegative(1e6, "s"));
   m.outputInterval = r.number("output.interval", 0.01, Range::positive(1e6, "s"));
-  m.gasTimeStep = 0;
+  compileGas(r, m);  // [gas], docs/scenes.md
+  m.gasTimeStep = m.gas.enabled ? m.gas.timeStep : 0;
 
   double rMaxAll = 0, rMinAll = 1e300;
   for (const Species& s : m.species) rMaxAll = std::max(rMaxAll, s.radiusMax), rMinAll = std::min(rMinAll, s.radiusMin);
@@ -297,6 +300,7 @@ Compiled compileScene(const Scene& scene) {
   // the run starts settling at t = -settle_time; the vibration starts at vibration.start_time >= 0
   m.vibration.startTime = vibStart;
   st.time = -m.settleTime;
+  initGasState(m, st);  // eps from the packing, hydrostatic p, drag coefficients
   return c;
 }
 
