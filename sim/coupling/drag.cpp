@@ -20,6 +20,7 @@
 //    for the thesis particles (DT/tau_p < 1e-3).
 #include "sim/coupling/drag.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/coupling/drag_closures.h"
@@ -87,10 +88,12 @@ void buildCellCoupling(const GasModel& gas, const GasGrid& g, const GasState& s,
 }
 
 // the CSR weights belong to GasState::couplingPosition; rebuilt when another workspace made them
+// (particles added after the last mapping have no coupling until the next one)
 void ensureParticleWeights(const Model& model, const State& state, Workspace& work) {
+  const int mapped = std::min<int>(state.nParticles, state.gas.couplingPosition.size());
   const GasParticleWeights& pw = work.gas.particleWeights;
-  if (static_cast<int>(pw.start.size()) == state.nParticles + 1) return;
-  computeParticleWeights(model, state.gas.couplingPosition, state.radius, state.nParticles, work.gas.particleWeights);
+  if (static_cast<int>(pw.start.size()) >= mapped + 1) return;
+  computeParticleWeights(model, state.gas.couplingPosition, state.radius, mapped, work.gas.particleWeights);
 }
 
 }  // namespace
