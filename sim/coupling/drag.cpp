@@ -3,7 +3,8 @@
 // Design note (momentum conservation with stiff coupling):
 //  * weights: a particle's cell weights w_ic (void_fraction.cpp) go to the two faces normal to
 //    d of each cell, 1/2 each (eq. 2.43): W_if; U_if = W_if eps_f / eps_c, so that the particle
-//    sees its cells' interstitial velocity (buildCellCoupling).
+//    sees its cells' interstitial velocity (buildCellCoupling). Fixed-velocity faces get their
+//    beta too: solveGas ignores it, gasStats turns it into the wall pressure (bed pressure drop).
 //    The particle sees u_i = sum_f U_if u_f, the gas takes beta_f = sum_i U_if c'_i / V and
 //    betaVelocity_f = sum_i W_if c'_i v_i / V, so the two sides match term by term. On a face with
 //    a fixed velocity (wall, inflow) that part of the reaction is taken by the wall, as the gas
@@ -144,14 +145,10 @@ void mapDragToGrid(const Model& model, State& state, Workspace& work) {
       const GasCellCoupling& t = table[pw.cell[e]];
       const double W = 0.5 * pw.weight[e] * cHeld;
       for (int d = 0; d < 3; ++d) {
-        if (t.solvedLo[d]) {
-          s.beta[d][t.faceLo[d]] += W * t.lo[d];
-          s.betaVelocity[d][t.faceLo[d]] += W * v[d];
-        }
-        if (t.solvedHi[d]) {
-          s.beta[d][t.faceLo[d] + stride[d]] += W * t.hi[d];
-          s.betaVelocity[d][t.faceLo[d] + stride[d]] += W * v[d];
-        }
+        s.beta[d][t.faceLo[d]] += W * t.lo[d];
+        s.betaVelocity[d][t.faceLo[d]] += W * v[d];
+        s.beta[d][t.faceLo[d] + stride[d]] += W * t.hi[d];
+        s.betaVelocity[d][t.faceLo[d] + stride[d]] += W * v[d];
       }
     }
   }

@@ -346,6 +346,35 @@ double labFaceVelocityZ(const Model& model, const State& state, int i, int j, in
   return state.gas.velocity[2][g.face(2, i, j, k)] + boxMotionAt(model.vibration, state.time).v;
 }
 
+double bottomPressure(const Model& model, const State& state) {
+  const GasModel& gas = model.gas;
+  const GasGrid g(gas);
+  const GasState& s = state.gas;
+  const double gz = model.gravity.z - boxMotionAt(model.vibration, state.time).a;
+  double sum = 0;
+  for (int j = 0; j < g.n[1]; ++j)
+    for (int i = 0; i < g.n[0]; ++i) {
+      const int c = g.cell(i, j, 0), f = g.face(2, i, j, 0);
+      if (faceKind(gas, 2, 0) == FaceKind::Pressure) {
+        sum += 0.5 * (s.pressure[c] + s.boundaryPressure[2][f]);
+        continue;
+      }
+      // half-cell momentum balance below the lowest centre: gas weight and the drag reaction
+      const double eps = std::max(s.voidFraction[c], gas.minVoidFraction);
+      const double reaction = s.beta[2][f] * s.velocity[2][f] - s.betaVelocity[2][f];  // [N/m^3]
+      sum += s.pressure[c] + 0.5 * g.h[2] * (reaction / eps - s.density[c] * gz);
+    }
+  return sum / (g.n[0] * g.n[1]);
+}
+
+double topPressure(const Model& model, const State& state) {
+  const GasGrid g(model.gas);
+  double sum = 0;
+  for (int j = 0; j < g.n[1]; ++j)
+    for (int i = 0; i < g.n[0]; ++i) sum += state.gas.pressure[g.cell(i, j, g.n[2] - 1)];
+  return sum / (g.n[0] * g.n[1]);
+}
+
 GasStats gasStats(const Model& model, const State& state, const Workspace& work) {
   GasStats st;
   if (!model.gas.enabled) return st;
@@ -354,13 +383,7 @@ GasStats gasStats(const Model& model, const State& state, const Workspace& work)
   st.relativeMassChange = state.gas.initialMass > 0 ? (st.mass - state.gas.initialMass) / state.gas.initialMass : 0;
   st.pressureIterations = state.gas.pressureIterations;
   st.maxMassDefect = state.gas.maxMassDefect;
-  double bottom = 0, top = 0;
-  for (int j = 0; j < g.n[1]; ++j)
-    for (int i = 0; i < g.n[0]; ++i) {
-      bottom += state.gas.pressure[g.cell(i, j, 0)];
-      top += state.gas.pressure[g.cell(i, j, g.n[2] - 1)];
-    }
-  st.bedPressureDrop = (bottom - top) / (g.n[0] * g.n[1]);
+  st.bedPressureDrop = bottomPressure(model, state) - topPressure(model, state);
   st.cellsPerSecond = work.gas.seconds > 0 ? work.gas.cellUpdates / work.gas.seconds : 0;
   return st;
 }

@@ -27,13 +27,19 @@ Vec3 labGasVelocity(const Model& model, const State& state, int cell);
 // lab-frame u_z on the z face (i, j, k) [m/s]
 double labFaceVelocityZ(const Model& model, const State& state, int i, int j, int k);
 
+// mean gas pressure at the bottom plate: from the lowest cells by the momentum balance of the half
+// cell below their centres (gas weight, drag reaction on the bottom faces) [Pa]
+double bottomPressure(const Model& model, const State& state);
+// mean pressure of the highest cell layer [Pa]
+double topPressure(const Model& model, const State& state);
+
 // stats hook (stats.csv): one row per output interval
 struct GasStats {
   double mass = 0;                // [kg]
   double relativeMassChange = 0;  // (m - m0) / m0 [-]
   int pressureIterations = 0;     // of the last gas step [-]
   double maxMassDefect = 0;       // max |def / (eps rho)| at acceptance, eq. 2.38 [-]
-  double bedPressureDrop = 0;     // mean p of the lowest cell layer - mean p of the highest [Pa]
+  double bedPressureDrop = 0;     // bottomPressure - topPressure [Pa]
   double cellsPerSecond = 0;      // gas cell updates per wall second in solveGas [1/s]
 };
 GasStats gasStats(const Model& model, const State& state, const Workspace& work);

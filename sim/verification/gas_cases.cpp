@@ -381,7 +381,7 @@ CaseResult verifyHeldSuspension(double diameter, double seconds) {
   return r;
 }
 
-CaseResult verifyFluidizedBed(int count, double inflow, double seconds, double average) {
+CaseResult verifyFluidizedBed(int count, double inflow, double seconds, double average, double friction) {
   // glass d = 1 mm (thesis ch. 5 parameters), pseudo-2D box, gas distributor at the bottom
   char scene[1024];
   std::snprintf(scene, sizeof scene, R"([box]
@@ -395,7 +395,8 @@ count = %d
 normal_stiffness = 2500
 restitution_normal = 0.97
 restitution_tangential = 0.33
-friction = 0.1
+friction = %.17g
+wall_friction = %.17g
 [packing]
 settle_time = 0.05
 [gas]
@@ -404,20 +405,20 @@ time_step = 2.5e-5
 boundary.bottom = "inflow"
 boundary.bottom_velocity = %.17g
 boundary.top = "pressure"
-)", count, inflow);
+)", count, friction, friction, inflow);
   Compiled c = compileScene(parseScene(scene, "P3.toml"));
   Workspace work;
   prepareWorkspace(c.model, c.state, work, 1);
   const GasGrid g(c.model.gas);
   State& s = c.state;
+  const double A = c.model.box.size.x * c.model.box.size.y;
   double weight = 0, solidVolume = 0;
   for (int p = 0; p < s.nParticles; ++p) {
     weight += 9.81 / s.invMass[p];
     solidVolume += 4.0 / 3.0 * M_PI * std::pow(s.radius[p], 3);
   }
-  const double A = c.model.box.size.x * c.model.box.size.y;
   const int ka = g.n[2] - 2;  // a layer well above the bed
-  double sumDp = 0, sumTarget = 0, bedTop = 0;
+  double sumDp = 0, sumTarget = 0, bedTop = 0, sumFloor = 0;
   long long samples = 0;
   CaseResult r;
   r.name = "P3";
@@ -425,19 +426,20 @@ boundary.top = "pressure"
   while (s.time < seconds) {
     step(c.model, s, work);
     if (s.time < seconds - average) continue;
-    // p at the distributor (extrapolated from the two lowest layers) minus p at layer ka, row means
-    double p0 = 0, p1 = 0, pa = 0;
+    // p at the distributor (bottomPressure) minus p at layer ka (row means); the momentum
+    // balance of gas + particles between them: weights per area and the gas momentum flux
+    double pa = 0, eps0 = 0;
     for (int i = 0; i < g.n[0]; ++i) {
-      p0 += s.gas.pressure[g.cell(i, 0, 0)] / g.n[0];
-      p1 += s.gas.pressure[g.cell(i, 0, 1)] / g.n[0];
       pa += s.gas.pressure[g.cell(i, 0, ka)] / g.n[0];
+      eps0 += s.gas.voidFraction[g.cell(i, 0, 0)] / g.n[0];
     }
     const double zA = (ka + 0.5) * g.h[2], rhoG = s.gas.density[g.cell(0, 0, ka)];
-    const double dp = p0 + 0.5 * (p0 - p1) - pa;
-    // momentum balance of gas + particles between z = 0 and zA: weight of both per area
-    const double target = (weight + rhoG * 9.81 * (A * zA - solidVolume)) / A;
+    const double dp = bottomPressure(c.model, s) - pa;
+    const double target = (weight + rhoG * 9.81 * (A * zA - solidVolume)) / A + rhoG * inflow * inflow * (1 - 1 / eps0);
     sumDp += dp;
     sumTarget += target;
+    for (size_t q = 0; q < c.model.planes.size() && q < work.planeForce.size(); ++q)
+      if (c.model.planes[q].name == "z-") sumFloor += -work.planeForce[q].z / A;
     ++samples;
     if (samples % 40 == 0) r.csvRows.push_back(fmt("%.5f", s.time) + "," + fmt("%.4f", dp) + "," + fmt("%.4f", target));
     double top = 0;
@@ -450,6 +452,8 @@ boundary.top = "pressure"
   r.target = fmt("%.2f Pa", target) + " +-1% (bed weight per area minus buoyancy, plus the gas column)";
   r.details.push_back(std::to_string(s.nParticles) + fmt(" glass d = 1 mm, inflow %.3f m/s", inflow) +
                       fmt(", averaged over the last %g s", average) + fmt(" of %g s", seconds) + fmt(", rel error %.3e", err));
+  r.details.push_back(fmt("mean force of the particles on the floor %.2f Pa", sumFloor / samples) +
+                      fmt(" (pressure drop + floor %.2f Pa)", dp + sumFloor / samples));
   r.details.push_back(fmt("highest particle %.2f mm", 1e3 * bedTop) + fmt(" (pressure layer at %.1f mm)", 1e3 * (ka + 0.5) * g.h[2]));
   const GasStats st = gasStats(c.model, s, work);
   r.details.push_back(fmt("gas mass change %.2e", st.relativeMassChange) + " (inflow/outflow: not conserved)" +
@@ -513,7 +517,7 @@ std::vector<CaseResult> runVerifyCase(const std::string& name) {
     out.push_back(verifyTerminalVelocity("P2-bronze-110um", 8900, 110e-6, 3.0));
     out.push_back(verifyTerminalVelocity("P2-glass-1mm", 2525, 1e-3, 6.0));
   } else if (name == "P3") {
-    out.push_back(verifyFluidizedBed(1000, 0.98, 1.0, 0.5));
+    out.push_back(verifyFluidizedBed(1000, 0.98, 1.0, 0.5, 0.1));
     out.push_back(verifyHeldSuspension(0.5e-3, 1.0));
   } else if (name == "P4") {
     out.push_back(verifyClosures());

@@ -29,7 +29,7 @@ CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int m
 CaseResult verifyTerminalVelocity(const std::string& name, double density, double diameter, double seconds);
 // P3: a bed of `count` glass spheres d = 1 mm fluidized by `inflow` (compileScene + step());
 // time-averaged pressure drop over the last `average` s of `seconds`.
-CaseResult verifyFluidizedBed(int count, double inflow, double seconds, double average);
+CaseResult verifyFluidizedBed(int count, double inflow, double seconds, double average, double friction);
 // P3 without contacts: a bed with held positions in an upward flow; pressure drop = weight / area
 CaseResult verifyHeldSuspension(double diameter, double seconds);
 CaseResult verifyClosures();                          // P4

@@ -99,9 +99,9 @@ TEST(FlowSolver, StatsAndLabFrameVelocity) {
   // closed box: the gas moves with the box in the lab
   const Vec3 u = labGasVelocity(m, s, 12 + 25 * 12);
   EXPECT_NEAR(u.z, boxMotionAt(m.vibration, s.time).v, 1e-5);
-  // hydrostatic drop over 24 cell spacings: rho (g + a) dz, a = box acceleration in the last step
+  // hydrostatic drop from the floor to the top cell centres (24.5 cells): rho (g + a) dz
   const double a = boxMotionAt(m.vibration, s.time - 0.5 * m.gas.timeStep).a;
-  EXPECT_NEAR(st.bedPressureDrop, 1.19725 * (9.81 + a) * 24 * 3.3e-4, 2e-3 * std::fabs(st.bedPressureDrop));
+  EXPECT_NEAR(st.bedPressureDrop, 1.19725 * (9.81 + a) * 24.5 * 3.3e-4, 2e-3 * std::fabs(st.bedPressureDrop));
 }
 
 TEST(FlowSolver, VacuumHasNoGasStats) {
