@@ -1,6 +1,7 @@
 // Plain row-major images for the analysis code (PIV on camera or rendered frames, chapter 3 §3.2).
 // (0,0) is the top-left pixel, x runs right and y down; no GL or file I/O here.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

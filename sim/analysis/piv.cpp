@@ -17,7 +17,7 @@ namespace {
 constexpr double kSnrCap = 1000.0;  // peak ratio reported when no second peak exists
 
 struct WindowResult {
-  double dx = 0, dy = 0, snr = 0, peak = 0;
+  double x = 0, y = 0, dx = 0, dy = 0, snr = 0, peak = 0;
 };
 
 // Image as floats with the background threshold applied (§3.4.1: pixels below it set to 0).
@@ -60,6 +60,103 @@ float loadWindow(const FloatImage& image, int ox, int oy, int n, float* dst) {
       sq += double(v) * v;
     }
   return float(std::sqrt(sq));
+}
+
+// Cubic B-spline interpolation (Unser 1999; accurate sub-pixel image shifts for PIV, Astarita &
+// Cardone 2005): prefiltered coefficients once per image, then 4 x 4 weights per sample.
+void prefilterLine(float* c, int n, int stride) {
+  if (n < 2) return;
+  const double z = std::sqrt(3.0) - 2;
+  for (int k = 0; k < n; ++k) c[k * stride] *= 6.f;
+  double sum = c[0], zk = z;
+  for (int k = 1; k < std::min(n, 30); ++k, zk *= z) sum += zk * c[k * stride];
+  c[0] = float(sum);
+  for (int k = 1; k < n; ++k) c[k * stride] += float(z * c[(k - 1) * stride]);
+  c[(n - 1) * stride] = float(z / (z * z - 1) * (z * c[(n - 2) * stride] + c[(n - 1) * stride]));
+  for (int k = n - 2; k >= 0; --k) c[k * stride] = float(z * (c[(k + 1) * stride] - c[k * stride]));
+}
+
+FloatImage splineCoefficients(const FloatImage& img) {
+  FloatImage c = img;
+  for (int y = 0; y < c.height; ++y) prefilterLine(c.pixels.data() + size_t(y) * c.width, c.width, 1);
+  for (int x = 0; x < c.width; ++x) prefilterLine(c.pixels.data() + x, c.height, c.width);
+  return c;
+}
+
+void splineWeights(double t, double w[4]) {
+  const double u = 1 - t, t2 = t * t, t3 = t2 * t;
+  w[0] = u * u * u / 6;
+  w[1] = (3 * t3 - 6 * t2 + 4) / 6;
+  w[2] = (-3 * t3 + 3 * t2 + 3 * t + 1) / 6;
+  w[3] = t3 / 6;
+}
+
+// Sample of the spline with coefficients c at (x, y), indices clamped to the image.
+float sampleSpline(const FloatImage& c, double x, double y) {
+  const int ix = int(std::floor(x)), iy = int(std::floor(y));
+  double wx[4], wy[4];
+  splineWeights(x - ix, wx);
+  splineWeights(y - iy, wy);
+  double sum = 0;
+  for (int r = 0; r < 4; ++r) {
+    const int yy = std::clamp(iy - 1 + r, 0, c.height - 1);
+    const float* row = c.pixels.data() + size_t(yy) * c.width;
+    double rs = 0;
+    for (int q = 0; q < 4; ++q) rs += wx[q] * row[std::clamp(ix - 1 + q, 0, c.width - 1)];
+    sum += wy[r] * rs;
+  }
+  return float(sum);
+}
+
+// Displacement predictor u(x, y), bilinear between the window centres of the grid.
+void predictAt(const PivField& f, const std::vector<double>& px, const std::vector<double>& py,
+               double x, double y, double* u, double* v) {
+  const double gx = (x - f.originX - 0.5 * (f.windowSize - 1)) / f.step;
+  const double gy = (y - f.originY - 0.5 * (f.windowSize - 1)) / f.step;
+  const double cx = std::clamp(gx, 0.0, double(f.nx - 1)), cy = std::clamp(gy, 0.0, double(f.ny - 1));
+  const int i0 = std::min(int(cx), std::max(0, f.nx - 2)), j0 = std::min(int(cy), std::max(0, f.ny - 2));
+  const int i1 = std::min(i0 + 1, f.nx - 1), j1 = std::min(j0 + 1, f.ny - 1);
+  const double tx = cx - i0, ty = cy - j0;
+  auto lerp2 = [&](const std::vector<double>& q) {
+    const double top = (1 - tx) * q[f.index(i0, j0)] + tx * q[f.index(i1, j0)];
+    const double bottom = (1 - tx) * q[f.index(i0, j1)] + tx * q[f.index(i1, j1)];
+    return (1 - ty) * top + ty * bottom;
+  };
+  *u = lerp2(px);
+  *v = lerp2(py);
+}
+
+// Windows of vector k around centre (cx, cy): A sampled at x - u/2, B at x + u/2 from the spline
+// coefficients a, b, with u the predictor of k (or, with deform, interpolated at each pixel x);
+// mean subtracted, norms returned.
+void loadShiftedWindows(const FloatImage& a, const FloatImage& b, const PivField& f, int k,
+                        bool deform, double cx, double cy, float* wa, float* wb, float* normA,
+                        float* normB) {
+  const int n = f.windowSize;
+  const double h = 0.5 * (n - 1);
+  double sa = 0, sb = 0;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const double px = cx - h + x, py = cy - h + y;
+      double u = f.predictX[k], v = f.predictY[k];
+      if (deform) predictAt(f, f.predictX, f.predictY, px, py, &u, &v);
+      const float va = sampleSpline(a, px - 0.5 * u, py - 0.5 * v);
+      const float vb = sampleSpline(b, px + 0.5 * u, py + 0.5 * v);
+      wa[y * n + x] = va;
+      wb[y * n + x] = vb;
+      sa += va;
+      sb += vb;
+    }
+  const float ma = float(sa / (n * n)), mb = float(sb / (n * n));
+  double qa = 0, qb = 0;
+  for (int k = 0; k < n * n; ++k) {
+    wa[k] -= ma;
+    wb[k] -= mb;
+    qa += double(wa[k]) * wa[k];
+    qb += double(wb[k]) * wb[k];
+  }
+  *normA = float(std::sqrt(qa));
+  *normB = float(std::sqrt(qb));
 }
 
 // 3-point sub-pixel offset from values at -1, 0, +1: Gaussian fit, else parabola, else 0.
@@ -110,27 +207,51 @@ WindowResult findPeak(const float* plane, int r, double* peakX, double* peakY) {
 
 int floorHalf(int d) { return d >= 0 ? d / 2 : -((-d + 1) / 2); }
 
-// Window origins of the pair for integer shift d: A at o - floor(d/2), B at A + d (symmetric).
-void pairOrigins(int origin, int shift, int* oa, int* ob) {
+// Window origins of the pair for integer shift d: A at o - floor(d/2), B at A + d (symmetric);
+// a pair that would leave the image is moved inwards as a whole.
+void pairOrigins(int origin, int shift, int n, int extent, int* oa, int* ob) {
   *oa = origin - floorHalf(shift);
   *ob = *oa + shift;
+  const int lo = std::min(*oa, *ob), hi = std::max(*oa, *ob) + n;
+  int move = 0;
+  if (hi - lo <= extent) move = lo < 0 ? -lo : hi > extent ? extent - hi : 0;
+  *oa += move;
+  *ob += move;
 }
 
-// Correlates window k of the field with its current integer shift; fills plane.
+// Correlates window k of the field with its current shift (or deformation); fills plane.
 WindowResult evaluateWindow(const FloatImage& a, const FloatImage& b, const PivField& field,
-                            int k, bool overlapCorrection, CorrelationKernel& kernel,
+                            int k, bool overlapCorrection, WindowShift shift, CorrelationKernel& kernel,
                             std::vector<float>& wa, std::vector<float>& wb, float* plane) {
   const int n = field.windowSize, i = k % field.nx, j = k / field.nx;
-  int ax, bx, ay, by;
-  pairOrigins(field.originX + i * field.step, field.shiftX[k], &ax, &bx);
-  pairOrigins(field.originY + j * field.step, field.shiftY[k], &ay, &by);
-  const float na = loadWindow(a, ax, ay, n, wa.data());
-  const float nb = loadWindow(b, bx, by, n, wb.data());
+  WindowResult out;
+  float na, nb;
+  double baseX, baseY;
+  if (shift != WindowShift::Integer) {
+    out.x = field.originX + i * field.step + 0.5 * (n - 1);
+    out.y = field.originY + j * field.step + 0.5 * (n - 1);
+    loadShiftedWindows(a, b, field, k, shift == WindowShift::Deform, out.x, out.y, wa.data(),
+                       wb.data(), &na, &nb);
+    baseX = field.predictX[k];
+    baseY = field.predictY[k];
+  } else {
+    int ax, bx, ay, by;
+    pairOrigins(field.originX + i * field.step, field.shiftX[k], n, a.width, &ax, &bx);
+    pairOrigins(field.originY + j * field.step, field.shiftY[k], n, a.height, &ay, &by);
+    na = loadWindow(a, ax, ay, n, wa.data());
+    nb = loadWindow(b, bx, by, n, wb.data());
+    out.x = 0.5 * (ax + bx) + 0.5 * (n - 1);
+    out.y = 0.5 * (ay + by) + 0.5 * (n - 1);
+    baseX = field.shiftX[k];
+    baseY = field.shiftY[k];
+  }
   kernel.correlate(wa.data(), wb.data(), na, nb, overlapCorrection, plane);
   double px, py;
-  WindowResult out = findPeak(plane, kernel.radius(), &px, &py);
-  out.dx = field.shiftX[k] + px;
-  out.dy = field.shiftY[k] + py;
+  const WindowResult peak = findPeak(plane, kernel.radius(), &px, &py);
+  out.snr = peak.snr;
+  out.peak = peak.peak;
+  out.dx = baseX + px;
+  out.dy = baseY + py;
   return out;
 }
 
@@ -139,8 +260,35 @@ double medianOf(double* v, int count) {
   return count % 2 ? v[count / 2] : 0.5 * (v[count / 2 - 1] + v[count / 2]);
 }
 
-bool usable(const PivField& f, int i, int j) {
-  return i >= 0 && j >= 0 && i < f.nx && j < f.ny && f.peak[f.index(i, j)] > 0;
+bool usable(const PivField& f, int i, int j, bool requireValid) {
+  if (i < 0 || j < 0 || i >= f.nx || j >= f.ny) return false;
+  const int k = f.index(i, j);
+  return requireValid ? f.valid[k] != 0 : f.peak[k] > 0;
+}
+
+// The 3 x 3 neighbours of (i, j). A missing one at q is extrapolated linearly from the two grid
+// points inwards of it, 2 u(q + n) - u(q + 2n), so one-sided borders see a linear field exactly.
+int gatherNeighbours(const PivField& f, int i, int j, bool requireValid, double* u, double* v) {
+  int count = 0;
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di) {
+      if (di == 0 && dj == 0) continue;
+      const int qi = i + di, qj = j + dj;
+      if (usable(f, qi, qj, requireValid)) {
+        const int q = f.index(qi, qj);
+        u[count] = f.dx[q];
+        v[count++] = f.dy[q];
+        continue;
+      }
+      const int ni = qi < 0 ? 1 : qi >= f.nx ? -1 : 0, nj = qj < 0 ? 1 : qj >= f.ny ? -1 : 0;
+      if (ni == 0 && nj == 0) continue;
+      if (!usable(f, qi + ni, qj + nj, requireValid) || !usable(f, qi + 2 * ni, qj + 2 * nj, requireValid))
+        continue;
+      const int q1 = f.index(qi + ni, qj + nj), q2 = f.index(qi + 2 * ni, qj + 2 * nj);
+      u[count] = 2 * f.dx[q1] - f.dx[q2];
+      v[count++] = 2 * f.dy[q1] - f.dy[q2];
+    }
+  return count;
 }
 
 }  // namespace
@@ -186,12 +334,25 @@ PivField computePiv(const GreyImage& imageA, const GreyImage& imageB, const PivO
   f.originX = (a.width - n - (nx - 1) * f.step) / 2;
   f.originY = (a.height - n - (ny - 1) * f.step) / 2;
   const int count = nx * ny;
+  FloatImage splineA, splineB;
 
   for (int pass = 0; pass < o.passes; ++pass) {
+    const WindowShift shift = pass > 0 ? o.windowShift : WindowShift::Integer;
+    const bool deformed = shift != WindowShift::Integer;
     for (int k = 0; k < count; ++k) {
       f.shiftX[k] = pass == 0 ? 0 : int(std::lround(f.dx[k]));
       f.shiftY[k] = pass == 0 ? 0 : int(std::lround(f.dy[k]));
     }
+    if (deformed) {
+      f.predictX = f.dx;
+      f.predictY = f.dy;
+      if (splineA.pixels.empty()) {
+        splineA = splineCoefficients(a);
+        splineB = splineCoefficients(b);
+      }
+    }
+    const FloatImage& srcA = deformed ? splineA : a;
+    const FloatImage& srcB = deformed ? splineB : b;
 #pragma omp parallel
     {
       CorrelationKernel kernel(n);
@@ -200,7 +361,10 @@ PivField computePiv(const GreyImage& imageA, const GreyImage& imageB, const PivO
 #pragma omp for schedule(static)
       for (int k = 0; k < count; ++k) {
         const WindowResult r =
-            evaluateWindow(a, b, f, k, o.overlapCorrection, kernel, wa, wb, plane.data());
+            evaluateWindow(srcA, srcB, f, k, o.overlapCorrection, shift, kernel, wa, wb,
+                           plane.data());
+        f.x[k] = r.x;
+        f.y[k] = r.y;
         f.dx[k] = r.dx;
         f.dy[k] = r.dy;
         f.snr[k] = r.snr;
@@ -213,13 +377,6 @@ PivField computePiv(const GreyImage& imageA, const GreyImage& imageB, const PivO
       applyMedianTest(f, o.medianThreshold > 0 ? o.medianThreshold : 2.0, o.medianEpsilon);
       replaceInvalid(f);
     }
-  }
-  for (int k = 0; k < count; ++k) {
-    const int i = k % nx, j = k / nx;
-    const double midX = 0.5 * (double(f.shiftX[k] - floorHalf(f.shiftX[k])) - floorHalf(f.shiftX[k]));
-    const double midY = 0.5 * (double(f.shiftY[k] - floorHalf(f.shiftY[k])) - floorHalf(f.shiftY[k]));
-    f.x[k] = f.originX + i * f.step + 0.5 * (n - 1) + midX;
-    f.y[k] = f.originY + j * f.step + 0.5 * (n - 1) + midY;
   }
   if (o.medianThreshold > 0) {
     applyMedianTest(f, o.medianThreshold, o.medianEpsilon);
@@ -237,8 +394,13 @@ CorrelationPlane correlationPlane(const GreyImage& imageA, const GreyImage& imag
     throw std::invalid_argument("piv: window (" + std::to_string(i) + "," + std::to_string(j) +
                                 ") is outside the " + std::to_string(field.nx) + "x" +
                                 std::to_string(field.ny) + " window grid");
-  const FloatImage a = toFloat(imageA, o.backgroundThreshold);
-  const FloatImage b = toFloat(imageB, o.backgroundThreshold);
+  const WindowShift shift =
+      o.passes > 1 && !field.predictX.empty() ? o.windowShift : WindowShift::Integer;
+  const bool deformed = shift != WindowShift::Integer;
+  const FloatImage a = deformed ? splineCoefficients(toFloat(imageA, o.backgroundThreshold))
+                                : toFloat(imageA, o.backgroundThreshold);
+  const FloatImage b = deformed ? splineCoefficients(toFloat(imageB, o.backgroundThreshold))
+                                : toFloat(imageB, o.backgroundThreshold);
   const int n = field.windowSize;
   CorrelationKernel kernel(n);
   std::vector<float> wa(size_t(n) * n), wb(size_t(n) * n);
@@ -246,12 +408,12 @@ CorrelationPlane correlationPlane(const GreyImage& imageA, const GreyImage& imag
   out.radius = kernel.radius();
   out.values = FloatImage(kernel.planeWidth(), kernel.planeWidth());
   const int k = field.index(i, j);
-  const WindowResult r = evaluateWindow(a, b, field, k, o.overlapCorrection, kernel, wa, wb,
-                                        out.values.pixels.data());
+  const WindowResult r = evaluateWindow(a, b, field, k, o.overlapCorrection, shift, kernel, wa,
+                                        wb, out.values.pixels.data());
   out.shiftX = field.shiftX[k];
   out.shiftY = field.shiftY[k];
-  out.peakX = r.dx - out.shiftX;
-  out.peakY = r.dy - out.shiftY;
+  out.peakX = r.dx - (deformed ? field.predictX[k] : out.shiftX);
+  out.peakY = r.dy - (deformed ? field.predictY[k] : out.shiftY);
   return out;
 }
 
@@ -261,26 +423,12 @@ int applyMedianTest(PivField& f, double threshold, double epsilon) {
   for (int j = 0; j < f.ny; ++j)
     for (int i = 0; i < f.nx; ++i) {
       const int k = f.index(i, j);
-      if (!usable(f, i, j)) {
+      if (!usable(f, i, j, false)) {
         ++flagged;
         continue;
       }
-      // neighbours, mirrored through (i, j) where missing
       double u[8], v[8];
-      int count = 0;
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          if (di == 0 && dj == 0) continue;
-          if (usable(f, i + di, j + dj)) {
-            const int q = f.index(i + di, j + dj);
-            u[count] = f.dx[q];
-            v[count++] = f.dy[q];
-          } else if (usable(f, i - di, j - dj)) {
-            const int q = f.index(i - di, j - dj);
-            u[count] = 2 * f.dx[k] - f.dx[q];
-            v[count++] = 2 * f.dy[k] - f.dy[q];
-          }
-        }
+      const int count = gatherNeighbours(f, i, j, false, u, v);
       if (count < 2) {
         valid[k] = 1;
         continue;
@@ -303,22 +451,13 @@ int applyMedianTest(PivField& f, double threshold, double epsilon) {
 }
 
 void replaceInvalid(PivField& f) {
-  const std::vector<double> dx = f.dx, dy = f.dy;
+  PivField before = f;
   for (int j = 0; j < f.ny; ++j)
     for (int i = 0; i < f.nx; ++i) {
       const int k = f.index(i, j);
-      if (f.valid[k]) continue;
+      if (before.valid[k]) continue;
       double u[8], v[8];
-      int count = 0;
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          const int ii = i + di, jj = j + dj;
-          if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= f.nx || jj >= f.ny) continue;
-          const int q = f.index(ii, jj);
-          if (!f.valid[q]) continue;
-          u[count] = dx[q];
-          v[count++] = dy[q];
-        }
+      const int count = gatherNeighbours(before, i, j, true, u, v);
       if (count == 0) continue;
       f.dx[k] = medianOf(u, count);
       f.dy[k] = medianOf(v, count);

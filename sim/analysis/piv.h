@@ -2,12 +2,18 @@
 // cross-correlation (eq. 3.1) with zero padding and in-plane-loss correction, Gaussian sub-pixel
 // peak fit, multi-pass symmetric window shifting, normalised median test, time averaging.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "sim/analysis/image.h"
 
 namespace vibrobed::sim {
+
+// How passes after the first place the window pair: by the previous pass's integer displacement
+// (symmetric), by its sub-pixel value at the window centre (B-spline image interpolation), or by
+// the previous field interpolated over the window (deformation, for strong gradients).
+enum class WindowShift { Integer, SubPixel, Deform };
 
 struct PivOptions {
   int windowSize = 32;             // N [px], interrogation window N x N, power of two in [16, 128]
@@ -18,6 +24,7 @@ struct PivOptions {
   double medianThreshold = 2.0;    // normalised median test threshold (Westerweel), <= 0 off
   double medianEpsilon = 0.1;      // [px] noise level in the normalised median test
   bool replaceOutliers = false;    // replace flagged vectors of the final pass by the median
+  WindowShift windowShift = WindowShift::Integer;  // placement of the windows in passes > 1
 };
 
 // One vector field on the window grid, index k = j * nx + i (i along x, j along y).
@@ -32,6 +39,7 @@ struct PivField {
   std::vector<double> snr;          // peak ratio: highest over second-highest correlation peak
   std::vector<double> peak;         // normalised correlation at the peak (about -1..1)
   std::vector<int> shiftX, shiftY;  // [px] integer offset of window B from window A, final pass
+  std::vector<double> predictX, predictY;  // [px] predictor of the final pass (SubPixel, Deform)
 
   int index(int i, int j) const { return j * nx + i; }
   size_t size() const { return size_t(nx) * ny; }
@@ -57,11 +65,11 @@ PivField computePiv(const GreyImage& a, const GreyImage& b, const PivOptions& op
 CorrelationPlane correlationPlane(const GreyImage& a, const GreyImage& b, const PivField& field,
                                   int i, int j, const PivOptions& options);
 
-// Normalised median test over the 3 x 3 neighbourhood (Westerweel & Scarano 2005); missing
-// neighbours at the border are mirrored through the tested vector (u(p+k) -> 2u(p) - u(p-k)),
-// so a linear field passes everywhere. Sets valid and returns the number of flagged vectors.
+// Normalised median test over the 3 x 3 neighbourhood (Westerweel & Scarano 2005); neighbours
+// missing at the border are extrapolated linearly from inside, so a linear field passes everywhere. Sets valid and returns the number of flagged vectors.
 int applyMedianTest(PivField& field, double threshold, double epsilon);
-// Replaces every invalid vector by the median of its valid 3 x 3 neighbours (kept invalid).
+// Replaces every invalid vector by the median of its valid (or extrapolated) 3 x 3 neighbours;
+// the vector stays marked invalid.
 void replaceInvalid(PivField& field);
 
 // Time average of fields on the same grid, skipping invalid vectors (§3.4.2); a vector is valid

@@ -1,0 +1,426 @@
+// Tests sim/analysis/piv.cpp on synthetic image pairs made here (VALIDATION.md §5, V1 and V2):
+// Gaussian particle images of 2-3 px and 8 px, a dense two-tone bead mode, known displacements.
+#include "sim/analysis/piv.h"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+#include <vector>
+
+namespace vibrobed::sim {
+namespace {
+
+using Displacement = std::function<void(double x, double y, double* u, double* v)>;
+
+enum class Seeding { Small, Large, Beads };  // 2-3 px particles, 8 px particles, dense beads
+
+const char* seedingName(Seeding s) {
+  return s == Seeding::Small ? "2-3 px" : s == Seeding::Large ? "8 px" : "beads";
+}
+
+struct Pair {
+  GreyImage a, b;
+};
+
+// pixel-integrated Gaussian particle image, e^-2 diameter d: accumulate into img
+void addParticle(std::vector<float>& img, int w, int h, double x0, double y0, double d, double peak) {
+  const double s = d / 4, k = 1 / (std::sqrt(2.0) * s);
+  const double norm = 1 / std::pow(std::erf(0.5 * k), 2);
+  const int r = int(std::ceil(3 * s)) + 1;
+  const int cx = int(std::lround(x0)), cy = int(std::lround(y0));
+  double ex[64], ey[64];
+  for (int t = -r; t <= r; ++t) {
+    ex[t + r] = 0.5 * (std::erf((cx + t + 0.5 - x0) * k) - std::erf((cx + t - 0.5 - x0) * k));
+    ey[t + r] = 0.5 * (std::erf((cy + t + 0.5 - y0) * k) - std::erf((cy + t - 0.5 - y0) * k));
+  }
+  for (int ty = -r; ty <= r; ++ty) {
+    const int y = cy + ty;
+    if (y < 0 || y >= h) continue;
+    for (int tx = -r; tx <= r; ++tx) {
+      const int x = cx + tx;
+      if (x < 0 || x >= w) continue;
+      img[size_t(y) * w + x] += float(peak * norm * ex[tx + r] * ey[ty + r]);
+    }
+  }
+}
+
+// a bead of diameter d, shaded like a lit glass sphere, by 4 x 4 supersampling
+void addBead(std::vector<float>& img, int w, int h, double x0, double y0, double d, double grey) {
+  const double R = d / 2;
+  for (int y = int(std::floor(y0 - R)); y <= int(std::ceil(y0 + R)); ++y) {
+    if (y < 0 || y >= h) continue;
+    for (int x = int(std::floor(x0 - R)); x <= int(std::ceil(x0 + R)); ++x) {
+      if (x < 0 || x >= w) continue;
+      double sum = 0;
+      for (int sy = 0; sy < 4; ++sy)
+        for (int sx = 0; sx < 4; ++sx) {
+          const double px = x - 0.375 + 0.25 * sx - x0, py = y - 0.375 + 0.25 * sy - y0;
+          const double q = (px * px + py * py) / (R * R);
+          if (q < 1) sum += grey * (0.55 + 0.45 * std::sqrt(1 - q)) - 20;
+        }
+      img[size_t(y) * w + x] += float(sum / 16);
+    }
+  }
+}
+
+GreyImage quantise(const std::vector<float>& img, int w, int h, double background, double noise,
+                   std::mt19937& rng) {
+  std::normal_distribution<double> gauss(0, 1);
+  GreyImage out(w, h);
+  for (size_t k = 0; k < img.size(); ++k) {
+    const double v = background + img[k] + (noise > 0 ? noise * gauss(rng) : 0);
+    out.pixels[k] = uint8_t(std::clamp(std::lround(v), 0L, 255L));
+  }
+  return out;
+}
+
+// image A has each tracer at p - u(p)/2, image B at p + u(p)/2
+Pair makePair(Seeding seeding, int w, int h, const Displacement& u, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(0, 1);
+  std::vector<float> ia(size_t(w) * h, 0.f), ib(size_t(w) * h, 0.f);
+  const int margin = 16;
+  if (seeding == Seeding::Beads) {
+    const double spacing = 8.4, d = 8.0, rowStep = spacing * std::sqrt(3.0) / 2;
+    for (int row = 0; row * rowStep < h + 2 * margin; ++row)
+      for (int col = 0; col * spacing < w + 2 * margin; ++col) {
+        const double px = -margin + col * spacing + (row % 2) * spacing / 2 + 0.4 * (uni(rng) - 0.5);
+        const double py = -margin + row * rowStep + 0.4 * (uni(rng) - 0.5);
+        const double grey = uni(rng) < 0.25 ? 70 : 200 + 20 * uni(rng);
+        double du, dv;
+        u(px, py, &du, &dv);
+        addBead(ia, w, h, px - du / 2, py - dv / 2, d, grey);
+        addBead(ib, w, h, px + du / 2, py + dv / 2, d, grey);
+      }
+    return {quantise(ia, w, h, 20, 1.5, rng), quantise(ib, w, h, 20, 1.5, rng)};
+  }
+  const double ppp = seeding == Seeding::Small ? 0.07 : 0.02;
+  const int count = int(ppp * (w + 2 * margin) * (h + 2 * margin));
+  for (int p = 0; p < count; ++p) {
+    const double px = -margin + uni(rng) * (w + 2 * margin), py = -margin + uni(rng) * (h + 2 * margin);
+    const double d = seeding == Seeding::Small ? 2 + uni(rng) : 8;
+    const double peak = seeding == Seeding::Small ? 100 + 80 * uni(rng) : 40 + 40 * uni(rng);
+    double du, dv;
+    u(px, py, &du, &dv);
+    addParticle(ia, w, h, px - du / 2, py - dv / 2, d, peak);
+    addParticle(ib, w, h, px + du / 2, py + dv / 2, d, peak);
+  }
+  return {quantise(ia, w, h, 10, 1.0, rng), quantise(ib, w, h, 10, 1.0, rng)};
+}
+
+struct ErrorStats {
+  int vectors = 0, outliers = 0;
+  double rms = 0, biasX = 0, biasY = 0;  // over inliers (error <= 0.5 px)
+  double outlierFraction() const { return vectors ? double(outliers) / vectors : 0; }
+};
+
+void accumulate(const PivField& f, const Displacement& u, ErrorStats& s, double& sq) {
+  for (size_t k = 0; k < f.size(); ++k) {
+    double tu, tv;
+    u(f.x[k], f.y[k], &tu, &tv);
+    const double ex = f.dx[k] - tu, ey = f.dy[k] - tv;
+    ++s.vectors;
+    if (std::hypot(ex, ey) > 0.5) {
+      ++s.outliers;
+      continue;
+    }
+    sq += ex * ex + ey * ey;
+    s.biasX += ex;
+    s.biasY += ey;
+  }
+}
+
+void finish(ErrorStats& s, double sq) {
+  const int inliers = s.vectors - s.outliers;
+  if (inliers == 0) return;
+  s.rms = std::sqrt(sq / inliers);
+  s.biasX /= inliers;
+  s.biasY /= inliers;
+}
+
+Displacement uniform(double dx, double dy) {
+  return [dx, dy](double, double, double* u, double* v) { *u = dx, *v = dy; };
+}
+
+// V1: uniform shifts drawn in [0, 8]^2, one per image pair
+ErrorStats uniformShiftErrors(Seeding seeding, const PivOptions& o, int pairs, int size) {
+  std::mt19937 rng(1234 + int(seeding) * 17 + o.windowSize);
+  std::uniform_real_distribution<double> shift(0, 8);
+  ErrorStats s;
+  double sq = 0;
+  for (int p = 0; p < pairs; ++p) {
+    const Displacement u = uniform(shift(rng), shift(rng));
+    const Pair pair = makePair(seeding, size, size, u, 100 + p);
+    accumulate(computePiv(pair.a, pair.b, o), u, s, sq);
+  }
+  finish(s, sq);
+  return s;
+}
+
+PivOptions options(int window, int step, int passes) {
+  PivOptions o;
+  o.windowSize = window;
+  o.overlap = 1.0 - double(step) / window;
+  o.passes = passes;
+  if (getenv("SHIFT")) o.windowShift = WindowShift(std::atoi(getenv("SHIFT")));
+  return o;
+}
+
+struct V1Case {
+  Seeding seeding;
+  int window;
+  double rmsLimit;
+};
+
+TEST(Piv, V1UniformSubpixelShifts) {
+  const V1Case cases[] = {{Seeding::Small, 32, 0.025}, {Seeding::Large, 32, 0.10},
+                          {Seeding::Beads, 32, 0.035}, {Seeding::Small, 64, 0.012},
+                          {Seeding::Large, 64, 0.055}, {Seeding::Beads, 64, 0.022}};
+  for (const V1Case& c : cases) {
+    const PivOptions o = options(c.window, c.window / 2, 2);
+    const ErrorStats s = uniformShiftErrors(c.seeding, o, 8, c.window == 32 ? 256 : 384);
+    std::printf("[V1] %-6s N=%3d: rms %.4f px (limit %.3f), bias (%+.4f, %+.4f), outliers %d/%d\n",
+                seedingName(c.seeding), c.window, s.rms, c.rmsLimit, s.biasX, s.biasY, s.outliers,
+                s.vectors);
+    EXPECT_LE(s.rms, c.rmsLimit) << seedingName(c.seeding) << " N=" << c.window;
+    EXPECT_LE(s.outlierFraction(), 0.01) << seedingName(c.seeding) << " N=" << c.window;
+  }
+}
+
+// the in-plane-loss correction matters: without it a single pass is pulled towards zero
+TEST(Piv, V1OverlapCorrectionRemovesBias) {
+  PivOptions o = options(32, 16, 1);
+  o.medianThreshold = 0;
+  const Displacement u = uniform(6.3, 5.7);
+  ErrorStats with, without;
+  double sqWith = 0, sqWithout = 0;
+  for (int p = 0; p < 4; ++p) {
+    const Pair pair = makePair(Seeding::Large, 256, 256, u, 300 + p);
+    accumulate(computePiv(pair.a, pair.b, o), u, with, sqWith);
+    o.overlapCorrection = false;
+    accumulate(computePiv(pair.a, pair.b, o), u, without, sqWithout);
+    o.overlapCorrection = true;
+  }
+  finish(with, sqWith);
+  finish(without, sqWithout);
+  std::printf("[V1] 8 px, N=32, single pass, shift (6.3, 5.7): bias (%+.3f, %+.3f) rms %.3f with "
+              "overlap correction, (%+.3f, %+.3f) rms %.3f without\n",
+              with.biasX, with.biasY, with.rms, without.biasX, without.biasY, without.rms);
+  EXPECT_LT(without.biasX, -0.1);
+  EXPECT_LT(without.biasY, -0.1);
+  EXPECT_LT(std::abs(with.biasX), 0.5 * std::abs(without.biasX));
+  EXPECT_LT(std::abs(with.biasY), 0.5 * std::abs(without.biasY));
+}
+
+TEST(Piv, PeakLockingBelowTwoHundredthsOfAPixel) {
+  const PivOptions o = options(32, 16, 2);
+  double worst = 0, sinAmp = 0;
+  const int steps = 10;
+  for (int t = 0; t < steps; ++t) {
+    const double frac = double(t) / steps;
+    const Displacement u = uniform(2 + frac, 3 + frac);
+    ErrorStats s;
+    double sq = 0;
+    for (int p = 0; p < 2; ++p) {
+      const Pair pair = makePair(Seeding::Small, 256, 256, u, 500 + 7 * t + p);
+      accumulate(computePiv(pair.a, pair.b, o), u, s, sq);
+    }
+    finish(s, sq);
+    const double bias = 0.5 * (s.biasX + s.biasY);
+    worst = std::max(worst, std::abs(bias));
+    sinAmp += 2.0 / steps * bias * std::sin(2 * M_PI * frac);
+    std::printf("[peak locking] fractional shift %.2f: mean error %+.4f px\n", frac, bias);
+  }
+  std::printf("[peak locking] max |mean error| %.4f px, sin(2 pi f) amplitude %+.4f px\n", worst,
+              sinAmp);
+  EXPECT_LE(worst, 0.02);
+}
+
+// V2: shear and a Lamb-Oseen vortex, two passes with window shifting
+TEST(Piv, V2ShearAndVortex) {
+  const int size = 256;
+  const Displacement shear = [](double, double y, double* u, double* v) {
+    *u = 0.03 * (y - 128.0);
+    *v = 0;
+  };
+  const Displacement vortex = [](double x, double y, double* u, double* v) {
+    const double rx = x - 128, ry = y - 128, r2 = rx * rx + ry * ry, rc = 70, circ = 2 * M_PI * 300;
+    const double vt_r = r2 > 1e-9 ? circ / (2 * M_PI * r2) * (1 - std::exp(-r2 / (rc * rc)))
+                                  : circ / (2 * M_PI * rc * rc);
+    *u = -vt_r * ry;
+    *v = vt_r * rx;
+  };
+  struct Case {
+    const char* name;
+    Displacement u;
+    Seeding seeding;
+    double limit;
+  };
+  const Case cases[] = {{"shear", shear, Seeding::Small, 0.07},
+                        {"shear", shear, Seeding::Large, 0.13},
+                        {"vortex", vortex, Seeding::Small, 0.07},
+                        {"vortex", vortex, Seeding::Large, 0.13}};
+  const PivOptions o = options(32, 8, 2);
+  for (const Case& c : cases) {
+    ErrorStats s;
+    double sq = 0;
+    int flagged = 0;
+    for (int p = 0; p < 3; ++p) {
+      const Pair pair = makePair(c.seeding, size, size, c.u, 700 + p);
+      const PivField f = computePiv(pair.a, pair.b, o);
+      accumulate(f, c.u, s, sq);
+      for (uint8_t v : f.valid) flagged += !v;
+    }
+    finish(s, sq);
+    std::printf("[V2] %-6s %-6s N=32: rms %.4f px (limit %.2f), outliers %d/%d, median-flagged %d\n",
+                c.name, seedingName(c.seeding), s.rms, c.limit, s.outliers, s.vectors, flagged);
+    EXPECT_LE(s.rms, c.limit) << c.name << " " << seedingName(c.seeding);
+    EXPECT_LE(s.outlierFraction(), 0.01) << c.name << " " << seedingName(c.seeding);
+  }
+}
+
+TEST(Piv, MedianTestFlagsPlantedOutliersButNotSmoothShearBorders) {
+  const Displacement shear = [](double, double y, double* u, double* v) {
+    *u = 0.04 * (y - 128.0);
+    *v = 0.01 * (y - 128.0);
+  };
+  const Pair pair = makePair(Seeding::Small, 256, 256, shear, 900);
+  const PivField clean = computePiv(pair.a, pair.b, options(32, 8, 2));
+  int flaggedClean = 0, flaggedBorder = 0;
+  for (int j = 0; j < clean.ny; ++j)
+    for (int i = 0; i < clean.nx; ++i) {
+      const bool bad = !clean.valid[clean.index(i, j)];
+      flaggedClean += bad;
+      flaggedBorder += bad && (i == 0 || j == 0 || i == clean.nx - 1 || j == clean.ny - 1);
+    }
+  std::printf("[median] smooth shear: %d of %zu flagged, %d on the border\n", flaggedClean,
+              clean.size(), flaggedBorder);
+  EXPECT_EQ(flaggedBorder, 0);
+  EXPECT_EQ(flaggedClean, 0);
+
+  // planted outliers, including corners and edges
+  PivField planted = clean;
+  const int spots[][2] = {{0, 0}, {5, 0}, {planted.nx - 1, 7}, {10, 10}, {14, 3}, {20, planted.ny - 1}};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> jump(-6, 6);
+  for (auto& s : spots) {
+    const int k = planted.index(s[0], s[1]);
+    planted.dx[k] += 3 + std::abs(jump(rng));
+    planted.dy[k] += jump(rng);
+  }
+  const int flagged = applyMedianTest(planted, 2.0, 0.1);
+  int caught = 0;
+  for (auto& s : spots) caught += !planted.valid[planted.index(s[0], s[1])];
+  std::printf("[median] planted %zu outliers: %d caught, %d flagged in total\n", std::size(spots),
+              caught, flagged);
+  EXPECT_EQ(caught, int(std::size(spots)));
+  EXPECT_LE(flagged, int(std::size(spots)) + 2);
+
+  // replacement brings them back near the truth
+  replaceInvalid(planted);
+  for (auto& s : spots) {
+    const int k = planted.index(s[0], s[1]);
+    double tu, tv;
+    shear(planted.x[k], planted.y[k], &tu, &tv);
+    EXPECT_NEAR(planted.dx[k], tu, 0.3);
+    EXPECT_NEAR(planted.dy[k], tv, 0.3);
+  }
+}
+
+TEST(Piv, TimeAverageSkipsInvalidVectors) {
+  PivField a, b;
+  for (PivField* f : {&a, &b}) {
+    f->resize(2, 1);
+    f->windowSize = 32;
+    f->step = 16;
+  }
+  a.dx = {1.0, 2.0};
+  b.dx = {3.0, 100.0};
+  a.valid = {1, 1};
+  b.valid = {1, 0};
+  const PivField m = averageFields({a, b});
+  EXPECT_DOUBLE_EQ(m.dx[0], 2.0);
+  EXPECT_DOUBLE_EQ(m.dx[1], 2.0);
+  EXPECT_EQ(m.snr[1], 1.0);
+}
+
+TEST(Piv, GridPositionsAndBadInput) {
+  const Pair pair = makePair(Seeding::Small, 96, 64, uniform(1, 0), 42);
+  const PivField f = computePiv(pair.a, pair.b, options(32, 16, 1));
+  ASSERT_EQ(f.nx, 5);
+  ASSERT_EQ(f.ny, 3);
+  EXPECT_DOUBLE_EQ(f.x[0], 15.5);  // columns 0 .. 31
+  EXPECT_DOUBLE_EQ(f.y[f.index(0, 1)], 31.5);
+  PivOptions o;
+  o.windowSize = 128;
+  EXPECT_THROW(computePiv(pair.a, pair.b, o), std::invalid_argument);
+  o.windowSize = 24;
+  EXPECT_THROW(computePiv(pair.a, pair.b, o), std::invalid_argument);
+  GreyImage other(64, 64);
+  EXPECT_THROW(computePiv(pair.a, other, PivOptions{}), std::invalid_argument);
+}
+
+TEST(Piv, DeterministicAcrossThreadCounts) {
+  const Pair pair = makePair(Seeding::Small, 256, 192, uniform(2.3, -1.7), 77);
+  omp_set_num_threads(1);
+  const PivField one = computePiv(pair.a, pair.b, PivOptions{});
+  omp_set_num_threads(2);
+  const PivField two = computePiv(pair.a, pair.b, PivOptions{});
+  EXPECT_EQ(one.dx, two.dx);
+  EXPECT_EQ(one.dy, two.dy);
+  EXPECT_EQ(one.valid, two.valid);
+}
+
+double windowsPerSecond(const Pair& pair, int window, int threads) {
+  PivOptions o = options(window, window / 4, 1);
+  o.medianThreshold = 0;
+  omp_set_num_threads(threads);
+  double best = 1e30;
+  size_t windows = 0;
+  for (int rep = 0; rep < 3; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const PivField f = computePiv(pair.a, pair.b, o);
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::min(best, dt);
+    windows = f.size();
+  }
+  return windows / best;
+}
+
+TEST(Piv, SpeedWindowsPerSecond) {
+  const Pair pair = makePair(Seeding::Small, 1024, 1024, uniform(3.2, 1.4), 11);
+  const int threads = std::min(2, omp_get_num_procs());
+  const double w32 = windowsPerSecond(pair, 32, 1), w32t = windowsPerSecond(pair, 32, threads);
+  const double w64 = windowsPerSecond(pair, 64, 1), w64t = windowsPerSecond(pair, 64, threads);
+  std::printf("[speed] 32x32 single pass: %.0f windows/s on 1 thread, %.0f on %d\n", w32, w32t,
+              threads);
+  std::printf("[speed] 64x64 single pass: %.0f windows/s on 1 thread, %.0f on %d\n", w64, w64t,
+              threads);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_GE(w32, 20000.0);
+}
+
+}  // namespace
+}  // namespace vibrobed::sim
+namespace vibrobed::sim {
+TEST(PivExplore, DISABLED_Errors) {
+  const double fx = std::atof(getenv("FX")), fy = std::atof(getenv("FY"));
+  const int n = std::atoi(getenv("NW"));
+  const int seeding = std::atoi(getenv("SEED"));
+  const Displacement u = [fx, fy](double, double, double* a, double* b) { *a = fx; *b = fy; };
+  ErrorStats s; double sq = 0;
+  for (int p = 0; p < 4; ++p) {
+    const Pair pair = makePair(Seeding(seeding), 256, 256, u, 100 + p);
+    PivOptions o = options(n, n / 2, std::atoi(getenv("PASSES")));
+    accumulate(computePiv(pair.a, pair.b, o), u, s, sq);
+  }
+  finish(s, sq);
+  std::printf("shift (%.2f, %.2f): rms %.4f bias %.4f %.4f out %d\n", fx, fy, s.rms, s.biasX, s.biasY, s.outliers);
+}
+}
