@@ -9,5 +9,6 @@ namespace vibrobed::app {
 void registerRunCommand(CLI::App& root, int& exitCode);      // app/headless_run.cpp
 void registerScenesCommand(CLI::App& root, int& exitCode);   // app/scenes_command.cpp
 void registerBenchCommand(CLI::App& root, int& exitCode);    // app/bench.cpp
+void registerPivCommand(CLI::App& root, int& exitCode);      // app/piv_run.cpp
 
 }  // namespace vibrobed::app

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app::registerRunCommand(root, exitCode);
   app::registerScenesCommand(root, exitCode);
   app::registerBenchCommand(root, exitCode);
+  app::registerPivCommand(root, exitCode);
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

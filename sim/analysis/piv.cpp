@@ -387,34 +387,44 @@ PivField computePiv(const GreyImage& imageA, const GreyImage& imageB, const PivO
   return f;
 }
 
-CorrelationPlane correlationPlane(const GreyImage& imageA, const GreyImage& imageB,
-                                  const PivField& field, int i, int j, const PivOptions& o) {
+std::vector<CorrelationPlane> correlationPlanes(const GreyImage& imageA, const GreyImage& imageB,
+                                                const PivField& field, const PivOptions& o,
+                                                const std::vector<int>& windows) {
   checkPivInput(imageA, imageB, o);
-  if (i < 0 || j < 0 || i >= field.nx || j >= field.ny)
-    throw std::invalid_argument("piv: window (" + std::to_string(i) + "," + std::to_string(j) +
-                                ") is outside the " + std::to_string(field.nx) + "x" +
-                                std::to_string(field.ny) + " window grid");
+  for (int k : windows)
+    if (k < 0 || size_t(k) >= field.size())
+      throw std::invalid_argument("piv: window " + std::to_string(k) + " is outside the " +
+                                  std::to_string(field.nx) + "x" + std::to_string(field.ny) +
+                                  " window grid");
   const WindowShift shift =
       o.passes > 1 && !field.predictX.empty() ? o.windowShift : WindowShift::Integer;
-  const bool deformed = shift != WindowShift::Integer;
-  const FloatImage a = deformed ? splineCoefficients(toFloat(imageA, o.backgroundThreshold))
-                                : toFloat(imageA, o.backgroundThreshold);
-  const FloatImage b = deformed ? splineCoefficients(toFloat(imageB, o.backgroundThreshold))
-                                : toFloat(imageB, o.backgroundThreshold);
+  const bool shifted = shift != WindowShift::Integer;
+  FloatImage a = toFloat(imageA, o.backgroundThreshold), b = toFloat(imageB, o.backgroundThreshold);
+  if (shifted) {
+    a = splineCoefficients(a);
+    b = splineCoefficients(b);
+  }
   const int n = field.windowSize;
-  CorrelationKernel kernel(n);
-  std::vector<float> wa(size_t(n) * n), wb(size_t(n) * n);
-  CorrelationPlane out;
-  out.radius = kernel.radius();
-  out.values = FloatImage(kernel.planeWidth(), kernel.planeWidth());
-  const int k = field.index(i, j);
-  const WindowResult r = evaluateWindow(a, b, field, k, o.overlapCorrection, shift, kernel, wa,
-                                        wb, out.values.pixels.data());
-  out.shiftX = field.shiftX[k];
-  out.shiftY = field.shiftY[k];
-  out.peakX = r.dx - (deformed ? field.predictX[k] : out.shiftX);
-  out.peakY = r.dy - (deformed ? field.predictY[k] : out.shiftY);
-  return out;
+  std::vector<CorrelationPlane> planes(windows.size());
+#pragma omp parallel
+  {
+    CorrelationKernel kernel(n);
+    std::vector<float> wa(size_t(n) * n), wb(size_t(n) * n);
+#pragma omp for schedule(static)
+    for (int q = 0; q < int(windows.size()); ++q) {
+      const int k = windows[q];
+      CorrelationPlane& out = planes[q];
+      out.radius = kernel.radius();
+      out.values = FloatImage(kernel.planeWidth(), kernel.planeWidth());
+      const WindowResult r = evaluateWindow(a, b, field, k, o.overlapCorrection, shift, kernel, wa,
+                                            wb, out.values.pixels.data());
+      out.shiftX = field.shiftX[k];
+      out.shiftY = field.shiftY[k];
+      out.peakX = r.dx - (shifted ? field.predictX[k] : out.shiftX);
+      out.peakY = r.dy - (shifted ? field.predictY[k] : out.shiftY);
+    }
+  }
+  return planes;
 }
 
 int applyMedianTest(PivField& f, double threshold, double epsilon) {

@@ -61,9 +61,11 @@ void checkPivInput(const GreyImage& a, const GreyImage& b, const PivOptions& opt
 // number of OpenMP threads.
 PivField computePiv(const GreyImage& a, const GreyImage& b, const PivOptions& options);
 
-// The final-pass correlation plane of window (i, j) of a field computed with the same options.
-CorrelationPlane correlationPlane(const GreyImage& a, const GreyImage& b, const PivField& field,
-                                  int i, int j, const PivOptions& options);
+// The final-pass correlation planes of the windows with the given indices (k = j * nx + i) of a
+// field computed from the same images with the same options; std::invalid_argument if out of range.
+std::vector<CorrelationPlane> correlationPlanes(const GreyImage& a, const GreyImage& b,
+                                                const PivField& field, const PivOptions& options,
+                                                const std::vector<int>& windows);
 
 // Normalised median test over the 3 x 3 neighbourhood (Westerweel & Scarano 2005); neighbours
 // missing at the border are extrapolated linearly from inside, so a linear field passes everywhere. Sets valid and returns the number of flagged vectors.
