@@ -62,18 +62,22 @@ float loadWindow(const FloatImage& image, int ox, int oy, int n, float* dst) {
   return float(std::sqrt(sq));
 }
 
-// Cubic B-spline interpolation (Unser 1999; accurate sub-pixel image shifts for PIV, Astarita &
-// Cardone 2005): prefiltered coefficients once per image, then 4 x 4 weights per sample.
+// Quintic B-spline interpolation (Unser 1999; accurate sub-pixel image shifts for PIV, Astarita &
+// Cardone 2005): coefficients prefiltered once per image, then 6 x 6 weights per sample.
+constexpr double kSplinePoles[2] = {-0.43057534709997379, -0.04309628820326465};
+
 void prefilterLine(float* c, int n, int stride) {
   if (n < 2) return;
-  const double z = std::sqrt(3.0) - 2;
-  for (int k = 0; k < n; ++k) c[k * stride] *= 6.f;
-  double sum = c[0], zk = z;
-  for (int k = 1; k < std::min(n, 30); ++k, zk *= z) sum += zk * c[k * stride];
-  c[0] = float(sum);
-  for (int k = 1; k < n; ++k) c[k * stride] += float(z * c[(k - 1) * stride]);
-  c[(n - 1) * stride] = float(z / (z * z - 1) * (z * c[(n - 2) * stride] + c[(n - 1) * stride]));
-  for (int k = n - 2; k >= 0; --k) c[k * stride] = float(z * (c[(k + 1) * stride] - c[k * stride]));
+  for (double z : kSplinePoles) {
+    const float gain = float((1 - z) * (1 - 1 / z));
+    for (int k = 0; k < n; ++k) c[k * stride] *= gain;
+    double sum = c[0], zk = z;
+    for (int k = 1; k < std::min(n, 30); ++k, zk *= z) sum += zk * c[k * stride];
+    c[0] = float(sum);
+    for (int k = 1; k < n; ++k) c[k * stride] += float(z * c[(k - 1) * stride]);
+    c[(n - 1) * stride] = float(z / (z * z - 1) * (z * c[(n - 2) * stride] + c[(n - 1) * stride]));
+    for (int k = n - 2; k >= 0; --k) c[k * stride] = float(z * (c[(k + 1) * stride] - c[k * stride]));
+  }
 }
 
 FloatImage splineCoefficients(const FloatImage& img) {
@@ -83,26 +87,30 @@ FloatImage splineCoefficients(const FloatImage& img) {
   return c;
 }
 
-void splineWeights(double t, double w[4]) {
-  const double u = 1 - t, t2 = t * t, t3 = t2 * t;
-  w[0] = u * u * u / 6;
-  w[1] = (3 * t3 - 6 * t2 + 4) / 6;
-  w[2] = (-3 * t3 + 3 * t2 + 3 * t + 1) / 6;
-  w[3] = t3 / 6;
+// weights of coefficients ix-2 .. ix+3 for a sample at ix + t, t in [0, 1)
+void splineWeights(double t, double w[6]) {
+  for (int q = 0; q < 6; ++q) {
+    const double x = std::abs(t + 2 - q);
+    double v = 0;
+    if (x < 3) v += std::pow(3 - x, 5);
+    if (x < 2) v -= 6 * std::pow(2 - x, 5);
+    if (x < 1) v += 15 * std::pow(1 - x, 5);
+    w[q] = v / 120;
+  }
 }
 
 // Sample of the spline with coefficients c at (x, y), indices clamped to the image.
 float sampleSpline(const FloatImage& c, double x, double y) {
   const int ix = int(std::floor(x)), iy = int(std::floor(y));
-  double wx[4], wy[4];
+  double wx[6], wy[6];
   splineWeights(x - ix, wx);
   splineWeights(y - iy, wy);
   double sum = 0;
-  for (int r = 0; r < 4; ++r) {
-    const int yy = std::clamp(iy - 1 + r, 0, c.height - 1);
+  for (int r = 0; r < 6; ++r) {
+    const int yy = std::clamp(iy - 2 + r, 0, c.height - 1);
     const float* row = c.pixels.data() + size_t(yy) * c.width;
     double rs = 0;
-    for (int q = 0; q < 4; ++q) rs += wx[q] * row[std::clamp(ix - 1 + q, 0, c.width - 1)];
+    for (int q = 0; q < 6; ++q) rs += wx[q] * row[std::clamp(ix - 2 + q, 0, c.width - 1)];
     sum += wy[r] * rs;
   }
   return float(sum);
@@ -124,6 +132,24 @@ void predictAt(const PivField& f, const std::vector<double>& px, const std::vect
   };
   *u = lerp2(px);
   *v = lerp2(py);
+}
+
+// 3 x 3 box filter of the predictor: deforming by a noisy field would add its noise back.
+void smoothPredictor(PivField& f) {
+  const std::vector<double> px = f.predictX, py = f.predictY;
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i) {
+      double sx = 0, sy = 0;
+      int count = 0;
+      for (int jj = std::max(0, j - 1); jj <= std::min(f.ny - 1, j + 1); ++jj)
+        for (int ii = std::max(0, i - 1); ii <= std::min(f.nx - 1, i + 1); ++ii) {
+          sx += px[f.index(ii, jj)];
+          sy += py[f.index(ii, jj)];
+          ++count;
+        }
+      f.predictX[f.index(i, j)] = sx / count;
+      f.predictY[f.index(i, j)] = sy / count;
+    }
 }
 
 // Windows of vector k around centre (cx, cy): A sampled at x - u/2, B at x + u/2 from the spline
@@ -346,6 +372,7 @@ PivField computePiv(const GreyImage& imageA, const GreyImage& imageB, const PivO
     if (deformed) {
       f.predictX = f.dx;
       f.predictY = f.dy;
+      if (shift == WindowShift::Deform) smoothPredictor(f);
       if (splineA.pixels.empty()) {
         splineA = splineCoefficients(a);
         splineB = splineCoefficients(b);
