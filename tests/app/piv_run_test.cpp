@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -117,6 +119,22 @@ TEST_F(PivRunTest, BadInputGivesClearErrors) {
   }
   EXPECT_THROW(runCommand({path("a.png"), path("b.png"), "--show", "99,0", "--out", out}),
                std::invalid_argument);
+}
+
+// the built binary: exit codes and the error text on stderr
+TEST_F(PivRunTest, BinaryExitCodes) {
+  if (!fs::exists(VIBROBED_BINARY)) GTEST_SKIP() << "vibrobed binary not built";
+  const std::string out = path("bin_out"), log = path("stderr.txt");
+  const std::string ok = std::string(VIBROBED_BINARY) + " piv " + path("a.png") + " " + path("b.png") +
+                         " --out " + out + " > /dev/null 2> " + log;
+  EXPECT_EQ(std::system(ok.c_str()), 0);
+  EXPECT_TRUE(fs::exists(out + "/vectors.csv"));
+  const std::string bad = std::string(VIBROBED_BINARY) + " piv " + path("nope.png") + " " +
+                          path("b.png") + " --out " + out + " > /dev/null 2> " + log;
+  EXPECT_NE(std::system(bad.c_str()), 0);
+  std::ifstream err(log);
+  std::string message((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(message.find("nope.png"), std::string::npos) << message;
 }
 
 }  // namespace
