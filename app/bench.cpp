@@ -1,5 +1,6 @@
 // `vibrobed bench dem`: throughput of the chapter-3 bed (20,000 glass spheres d = 2.473 mm,
 // k_n = 20000 N/m) settled, then vibrated at A = 2.5 mm, f = 30 Hz; particle-steps/s per thread count.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -58,7 +59,7 @@ int runDemBench(const BenchOptions& o) {
   // settle once (not timed) with 2 threads, then time each phase per thread count from that state
   sim::State settled = base.state;
   sim::Workspace work;
-  sim::prepareWorkspace(model, settled, work, 2);
+  sim::prepareWorkspace(model, settled, work, *std::max_element(o.threads.begin(), o.threads.end()));
   const int settleSteps = static_cast<int>(o.settleTime / model.particleTimeStep);
   std::fprintf(stderr, "bench dem: %d particles, dt = %.4g s, settling %d steps...\n", settled.nParticles,
                model.particleTimeStep, settleSteps);
@@ -77,7 +78,11 @@ int runDemBench(const BenchOptions& o) {
       sim::Workspace w;
       sim::prepareWorkspace(m, st, w, threads);
       if (std::string(phase) == "vibrated") timeSteps(m, st, w, o.steps / 4);  // reach the vibrated regime
+      w.profile.reset();
       const double sec = timeSteps(m, st, w, o.steps);
+      const sim::Profile& p = w.profile;
+      std::fprintf(stderr, "  profile [s]: neighbor %.3f (%lld builds), body %.3f, contacts %.3f, walls %.3f, integrate %.3f, check %.3f\n",
+                   p.neighborList, p.rebuilds, p.bodyForces, p.contacts, p.walls, p.integrate, p.check);
       const double rate = static_cast<double>(o.steps) * st.nParticles / sec;
       std::printf("%-9s %7d %9d %7d %9.3f %14.4g\n", phase, threads, st.nParticles, o.steps, sec, rate);
       std::ostringstream row;

@@ -12,6 +12,7 @@
 #include "app/run_output.h"
 #include "app/scene_files.h"
 #include "sim/analysis/bed_stats.h"
+#include "sim/check.h"
 #include "sim/errors.h"
 #include "sim/step.h"
 
@@ -57,6 +58,7 @@ int runHeadless(const RunOptions& opt) {
   try {
     while (state.time < model.endTime - eps) {
       if (state.time >= nextOutput - eps) {
+        sim::checkState(model, state, work);  // nothing unchecked reaches a file
         stats.writeRow(model, state, work);
         nextOutput += model.outputInterval;
       }
@@ -66,6 +68,7 @@ int runHeadless(const RunOptions& opt) {
         nextProgress = wall() + 1.0;
       }
     }
+    sim::checkState(model, state, work);
     stats.writeRow(model, state, work);
   } catch (const sim::Instability& e) {
     status = "unstable";

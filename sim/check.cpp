@@ -2,6 +2,7 @@
 // speeds no vibrated bed can reach (energy blow-up).
 #include "sim/check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -16,6 +17,23 @@ std::string particleWhere(const State& s, int i) {
     << ") m";
   return o.str();
 }
+// the pair with the largest overlap / d, found only when the check has failed
+std::string worstContact(const State& s, const Workspace& work) {
+  const NeighborList& nl = work.neighbors;
+  double worst = -1;
+  int wi = -1, wj = -1;
+  for (int i = 0; i + 1 < static_cast<int>(nl.start.size()); ++i)
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      const int j = nl.partner[k];
+      const double r = (s.radius[i] + s.radius[j] - norm(s.position[j] - s.position[i])) / (2 * std::min(s.radius[i], s.radius[j]));
+      if (r > worst) worst = r, wi = i, wj = j;
+    }
+  if (wi < 0) return "a wall contact";
+  std::ostringstream o;
+  o << particleWhere(s, wi) << " and particle " << s.id[wj];
+  return o.str();
+}
+
 }  // namespace
 
 void checkState(const Model& model, const State& state, const Workspace& work) {
@@ -23,7 +41,7 @@ void checkState(const Model& model, const State& state, const Workspace& work) {
     std::ostringstream o;
     o << "max overlap " << work.maxOverlapRatio << " d exceeds the limit " << model.maxOverlapLimit
       << " d (stiffer springs or a smaller time step needed)";
-    throw Instability("overlap", "contact pass", state.time, o.str());
+    throw Instability("overlap", worstContact(state, work), state.time, o.str());
   }
   const double vMax = work.speedLimit;
   for (int i = 0; i < state.nParticles; ++i) {

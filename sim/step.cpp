@@ -6,7 +6,7 @@
 //     d. gas drag and pressure-gradient force (eqs. 2.11-2.13), when the gas is enabled
 //     e. integration (eqs. 2.15-2.17, or velocity Verlet)
 //  2. void fraction (eq. 2.14) and the gas solve over DT (eqs. 2.25-2.38), when the gas is enabled
-//  3. checkState: NaN, overlap, escape, energy
+//  3. checkState: NaN, overlap, escape, energy (every DT; every 16 steps without gas)
 #include "sim/step.h"
 
 #include <algorithm>
@@ -24,6 +24,7 @@ namespace vibrobed::sim {
 namespace {
 
 constexpr int kParticlesPerThread = 2000;
+constexpr int kCheckEvery = 16;
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point& t0) {
@@ -79,7 +80,8 @@ void step(const Model& model, State& state, Workspace& work) {
     ++state.step;
     ++prof.steps;
   }
-  checkState(model, state, work);
+  // the gas step is the check interval; without gas every kCheckEvery particle steps
+  if (model.gas.enabled || state.step % kCheckEvery == 0) checkState(model, state, work);
   prof.check += since(t0);
   prof.total += std::chrono::duration<double>(Clock::now() - start).count();
 }

@@ -11,7 +11,7 @@ namespace vibrobed::sim {
 
 struct PackingOptions {
   bool layered = false;    // species in file order from the bottom up; else randomly mixed
-  int candidates = 8;      // random (x, y) tries per particle, the lowest wins
+  int candidates = 32;     // random (x, y) tries per particle, the lowest wins
   double gap = 1e-3;       // extra clearance as a fraction of the radius [-]
   Vec3 regionLo;           // deposition region [m] (inside rough-wall layers)
   Vec3 regionHi;           // [m]; regionHi.z is the lid

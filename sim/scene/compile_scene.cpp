@@ -273,7 +273,7 @@ Compiled compileScene(const Scene& scene) {
   PackingOptions pack;
   readGluedWalls(r, m, st, pack);
   pack.layered = r.choice("packing.mode", "mixed", {"mixed", "layered"}) == "layered";
-  pack.candidates = r.integer("packing.candidates", 8, Range::closed(1, 64));
+  pack.candidates = r.integer("packing.candidates", 32, Range::closed(1, 256));
   m.settleTime = r.number("packing.settle_time", 0.0, Range::nonNegative(100, "s"));
   const double vibStart = r.number("vibration.start_time", 0.0, Range::nonNegative(1e6, "s"));
   r.checkAllKeysUsed();

@@ -1,0 +1,129 @@
+// `vibrobed run` through the built binary: stats.csv / summary.json contents, --set, scene errors,
+// and an unstable run that stops with a diagnosis and complete files.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exitCode;
+  std::string output;
+};
+
+Result runBinary(const std::string& args) {
+  const std::string log = (fs::temp_directory_path() / ("vibrobed_run_test_" + std::to_string(::getpid()) + ".log")).string();
+  const int status = std::system((std::string(VIBROBED_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WEXITSTATUS(status), ss.str()};
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path writeScene(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "vibrobed_run_test";
+  fs::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+const char* kSmall = R"(
+[scene]
+name = "tiny"
+[box]
+size = [1.1e-3, 0.65e-3, 4e-3]
+[[species]]
+name = "bronze"
+density = 8900
+radius = 55e-6
+count = 100
+[[species]]
+name = "glass"
+density = 2525
+radius = 55e-6
+count = 300
+[vibration]
+frequency = 55
+gamma = 3
+[time]
+end = 0.01
+[output]
+interval = 0.002
+)";
+
+}  // namespace
+
+TEST(HeadlessRun, WritesStatsAndSummary) {
+  const fs::path scene = writeScene("tiny.toml", kSmall);
+  const fs::path out = fs::temp_directory_path() / "vibrobed_run_test" / "out";
+  fs::remove_all(out);
+  const Result r = runBinary("run " + scene.string() + " --out " + out.string() + " --quiet --set contact.friction=0.2");
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.exitCode, 0);
+  const std::string csv = readFile(out / "stats.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t,box_z,kinetic_energy,rotational_energy,max_overlap_ratio,mean_height_bronze,mean_height_glass,h_rel,"
+            "bed_height,bed_gap,neighbor_rebuilds");
+  int rows = 0;
+  for (char c : csv) rows += c == '\n';
+  EXPECT_EQ(rows - 1, 6);  // t = 0, 0.002, ..., 0.01
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  const std::string json = readFile(out / "summary.json");
+  EXPECT_NE(json.find("\"status\": \"completed\""), std::string::npos);
+  EXPECT_NE(json.find("\"particle_steps_per_s\""), std::string::npos);
+  EXPECT_NE(json.find("\"particles\": 400"), std::string::npos);
+}
+
+TEST(HeadlessRun, SceneErrorNamesKeyAndLine) {
+  const fs::path scene = writeScene("bad.toml", std::string(kSmall) + "[contact]\nrestitution_normal = 2\n");
+  const Result r = runBinary("run " + scene.string() + " --quiet --out /tmp/vibrobed_bad");
+  std::printf("%s", r.output.c_str());
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("bad.toml:24: 'contact.restitution_normal'"), std::string::npos);
+  EXPECT_NE(r.output.find("[0, 1]"), std::string::npos);
+}
+
+TEST(HeadlessRun, UnstableRunStopsWithDiagnosisAndCompleteFiles) {
+  // springs far too soft for the weight: the overlap passes 5 % of d while settling
+  const fs::path scene = writeScene("soft.toml", std::string(kSmall) + "[contact]\nnormal_stiffness = 1e-3\n");
+  const fs::path out = fs::temp_directory_path() / "vibrobed_run_test" / "soft";
+  fs::remove_all(out);
+  const Result r = runBinary("run " + scene.string() + " --out " + out.string() + " --quiet --time 0.5");
+  std::printf("%s", r.output.c_str());
+  EXPECT_EQ(r.exitCode, 3);
+  EXPECT_NE(r.output.find("check 'overlap' failed"), std::string::npos);
+  const std::string json = readFile(out / "summary.json");
+  EXPECT_NE(json.find("\"status\": \"unstable\""), std::string::npos);
+  EXPECT_NE(json.find("\"diagnosis\""), std::string::npos);
+  const std::string csv = readFile(out / "stats.csv");
+  EXPECT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n');  // only complete rows
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+}
+
+TEST(HeadlessRun, ScenesAndHelp) {
+  const Result scenes = runBinary("scenes");
+  EXPECT_EQ(scenes.exitCode, 0);
+  EXPECT_NE(scenes.output.find("bronze-glass-vacuum"), std::string::npos);
+  const Result help = runBinary("--help");
+  EXPECT_EQ(help.exitCode, 0);
+  EXPECT_NE(help.output.find("run"), std::string::npos);
+  EXPECT_NE(help.output.find("bench"), std::string::npos);
+}
