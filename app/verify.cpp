@@ -1,11 +1,14 @@
 // `vibrobed verify [NAME|all] [--out DIR]`: the gas and coupling verification cases of
 // VALIDATION.md §2-3 (thesis appendix B) at the thesis sizes; one verdict line per case, a CSV each.
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "app/commands.h"
+#include "render/canvas.h"
 #include "sim/verification/gas_cases.h"
 
 namespace vibrobed::app {
@@ -17,6 +20,40 @@ void writeCsv(const std::filesystem::path& dir, const sim::CaseResult& r) {
   std::ofstream out(dir / (r.name + ".csv"));
   out << r.csvHeader << "\n";
   for (const auto& row : r.csvRows) out << row << "\n";
+}
+
+// thesis fig. 2.9: u_z (top panel) and dp/dz (bottom panel) over time, analytic in black,
+// simulated in colour (u_z centre face; dp/dz lower, centre, upper cells)
+void writeColumnPlot(const std::filesystem::path& file, const sim::CaseResult& r) {
+  std::vector<std::array<double, 7>> rows;
+  for (const auto& line : r.csvRows) {
+    std::array<double, 7> v{};
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6]) == 7)
+      rows.push_back(v);
+  }
+  if (rows.size() < 2) return;
+  const int W = 900, H = 640, margin = 40, panel = (H - 3 * margin) / 2;
+  render::Canvas canvas(W, H, {255, 255, 255});
+  const double t0 = rows.front()[0], t1 = rows.back()[0];
+  auto drawPanel = [&](int top, const std::vector<int>& columns, const std::vector<render::Rgb>& colours) {
+    double lo = 1e300, hi = -1e300;
+    for (const auto& v : rows)
+      for (int c : columns) lo = std::min(lo, v[c]), hi = std::max(hi, v[c]);
+    const double pad = 0.05 * (hi - lo + 1e-30);
+    lo -= pad, hi += pad;
+    auto X = [&](double t) { return margin + (W - 2 * margin) * (t - t0) / (t1 - t0); };
+    auto Y = [&](double y) { return top + panel * (hi - y) / (hi - lo); };
+    const render::Rgb axis{120, 120, 120};
+    canvas.drawLine(margin, top, margin, top + panel, axis);
+    canvas.drawLine(margin, top + panel, W - margin, top + panel, axis);
+    if (lo < 0 && hi > 0) canvas.drawLine(margin, Y(0), W - margin, Y(0), {200, 200, 200});
+    for (size_t k = 0; k < columns.size(); ++k)
+      for (size_t i = 1; i < rows.size(); ++i)
+        canvas.drawLine(X(rows[i - 1][0]), Y(rows[i - 1][columns[k]]), X(rows[i][0]), Y(rows[i][columns[k]]), colours[k]);
+  };
+  drawPanel(margin, {2, 1}, {{220, 60, 40}, {0, 0, 0}});
+  drawPanel(2 * margin + panel, {4, 5, 6, 3}, {{40, 90, 220}, {220, 60, 40}, {40, 160, 60}, {0, 0, 0}});
+  render::writeRgbPng(file.string(), canvas.image());
 }
 
 }  // namespace
@@ -43,10 +80,11 @@ void registerVerifyCommand(CLI::App& root, int& exitCode) {
         for (const auto& d : r.details) std::printf("    %s\n", d.c_str());
         std::fflush(stdout);
         writeCsv(*outDir, r);
+        if (r.name == "G1") writeColumnPlot(std::filesystem::path(*outDir) / "G1.png", r);
         allPass = allPass && r.pass;
       }
     }
-    std::printf("    CSV files in %s (G1 PNG plot not written: no image writer on main yet)\n", outDir->c_str());
+    std::printf("    CSV files (and G1.png: u_z and dp/dz, analytic black, simulated colour) in %s\n", outDir->c_str());
     exitCode = allPass ? 0 : 1;
   });
 }
