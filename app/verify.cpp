@@ -22,8 +22,8 @@ void writeCsv(const std::filesystem::path& dir, const sim::CaseResult& r) {
   for (const auto& row : r.csvRows) out << row << "\n";
 }
 
-// thesis fig. 2.9: u_z (top panel) and dp/dz (bottom panel) over time, analytic in black,
-// simulated in colour (u_z centre face; dp/dz lower, centre, upper cells)
+// thesis fig. 2.9: lab-frame u_z (top panel) and dp/dz (bottom panel) over two periods, analytic
+// as black lines, simulated as crosses (u_z centre face red; dp/dz lower blue, centre red, upper green)
 void writeColumnPlot(const std::filesystem::path& file, const sim::CaseResult& r) {
   std::vector<std::array<double, 7>> rows;
   for (const auto& line : r.csvRows) {
@@ -47,12 +47,16 @@ void writeColumnPlot(const std::filesystem::path& file, const sim::CaseResult& r
     canvas.drawLine(margin, top, margin, top + panel, axis);
     canvas.drawLine(margin, top + panel, W - margin, top + panel, axis);
     if (lo < 0 && hi > 0) canvas.drawLine(margin, Y(0), W - margin, Y(0), {200, 200, 200});
-    for (size_t k = 0; k < columns.size(); ++k)
-      for (size_t i = 1; i < rows.size(); ++i)
-        canvas.drawLine(X(rows[i - 1][0]), Y(rows[i - 1][columns[k]]), X(rows[i][0]), Y(rows[i][columns[k]]), colours[k]);
+    // the analytic curve (first column) as a line, the simulated ones as crosses
+    for (size_t i = 1; i < rows.size(); ++i)
+      canvas.drawLine(X(rows[i - 1][0]), Y(rows[i - 1][columns[0]]), X(rows[i][0]), Y(rows[i][columns[0]]), {0, 0, 0});
+    const size_t every = std::max<size_t>(1, rows.size() / 60);
+    for (size_t k = 1; k < columns.size(); ++k)
+      for (size_t i = (k * every) / columns.size(); i < rows.size(); i += every)
+        canvas.drawCross(X(rows[i][0]), Y(rows[i][columns[k]]), 3, colours[k - 1]);
   };
-  drawPanel(margin, {2, 1}, {{220, 60, 40}, {0, 0, 0}});
-  drawPanel(2 * margin + panel, {4, 5, 6, 3}, {{40, 90, 220}, {220, 60, 40}, {40, 160, 60}, {0, 0, 0}});
+  drawPanel(margin, {1, 2}, {{220, 60, 40}});
+  drawPanel(2 * margin + panel, {3, 4, 5, 6}, {{40, 90, 220}, {220, 60, 40}, {40, 160, 60}});
   render::writeRgbPng(file.string(), canvas.image());
 }
 
@@ -84,7 +88,7 @@ void registerVerifyCommand(CLI::App& root, int& exitCode) {
         allPass = allPass && r.pass;
       }
     }
-    std::printf("    CSV files (and G1.png: u_z and dp/dz, analytic black, simulated colour) in %s\n", outDir->c_str());
+    std::printf("    CSV files (and G1.png: u_z and dp/dz, analytic lines, simulated crosses) in %s\n", outDir->c_str());
     exitCode = allPass ? 0 : 1;
   });
 }
