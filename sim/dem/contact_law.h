@@ -21,22 +21,25 @@ inline ContactResult contactLaw(const PairParameters& p, const Vec3& n, double o
   const double sqrtM = std::sqrt(meff);
   const double vn = dot(vRel, n);
   // eq. 2.2: F_n = -k_n delta e_n - eta_n v_n, eta_n = c_n sqrt(m_eff) (eq. 2.7)
-  const Vec3 fn = (-p.normalStiffness * overlap - p.normalDamping * sqrtM * vn) * n;
-  const double fnMag = norm(fn);
+  const double fnScalar = -p.normalStiffness * overlap - p.normalDamping * sqrtM * vn;
+  const Vec3 fn = fnScalar * n;
+  const double fnMag = std::fabs(fnScalar);
   if (!history) return {fn, fnMag};
   const Vec3 vt = vRel - vn * n;
-  // keep the spring in the tangent plane (rotate with the contact), then stretch it by v_t dt
-  const double xiOld = norm(xi);
-  xi -= dot(xi, n) * n;
-  const double xiNew = norm(xi);
-  if (xiNew > 0) xi *= xiOld / xiNew;
+  // keep the spring in the tangent plane (it turns with the contact, length kept), then stretch it
+  const double xi2 = norm2(xi);
+  if (xi2 > 0) {
+    xi -= dot(xi, n) * n;
+    const double proj2 = norm2(xi);
+    if (proj2 > 0) xi *= std::sqrt(xi2 / proj2);
+  }
   xi += dt * vt;
   // eq. 2.4: F_t = -k_t xi - eta_t v_t; eq. 2.5: capped at mu |F_n| (sliding)
   const double etaT = p.tangentialDamping * sqrtM;
   Vec3 ft = -p.tangentialStiffness * xi - etaT * vt;
-  const double ftMag = norm(ft), cap = p.friction * fnMag;
-  if (ftMag > cap) {
-    ft = ftMag > 0 ? (cap / ftMag) * ft : Vec3{};
+  const double ft2 = norm2(ft), cap = p.friction * fnMag;
+  if (ft2 > cap * cap) {
+    ft = ft2 > 0 ? (cap / std::sqrt(ft2)) * ft : Vec3{};
     xi = (-1.0 / p.tangentialStiffness) * (ft + etaT * vt);  // spring consistent with the sliding force
   }
   return {fn + ft, fnMag};
