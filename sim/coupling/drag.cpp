@@ -28,6 +28,7 @@
 #include "sim/coupling/void_fraction.h"
 #include "sim/gas/flow_solver.h"
 #include "sim/gas/grid.h"
+#include "sim/vibration.h"
 
 namespace vibrobed::sim {
 
@@ -52,9 +53,10 @@ double faceGradient(const GasGrid& g, const GasState& s, int d, std::array<int, 
 
 // the per-cell table from the current gas fields: eps, rho; the interstitial velocity
 // sum_d 1/2 (eps_lo u_lo + eps_hi u_hi) / eps_cell, which stays right next to a jump in eps;
-// grad p as the mean of the two face gradients, a fixed face taking the other face's value
-// (buoyancy stays whole next to a wall)
-void buildCellCoupling(const GasModel& gas, const GasGrid& g, const GasState& s, std::vector<GasCellCoupling>& table) {
+// grad p as the mean of the two face gradients, a fixed face taking the gradient of its
+// momentum balance at rest (buoyancy stays whole next to a wall)
+void buildCellCoupling(const GasModel& gas, const GasGrid& g, const GasState& s, const Vec3& body,
+                       std::vector<GasCellCoupling>& table) {
   table.resize(g.nCells());
   for (int k = 0; k < g.n[2]; ++k)
     for (int j = 0; j < g.n[1]; ++j)
@@ -77,15 +79,25 @@ void buildCellCoupling(const GasModel& gas, const GasGrid& g, const GasState& s,
           t.solvedLo[d] = faceSolved(faceKind(gas, d, ijk[d]));
           t.solvedHi[d] = faceSolved(faceKind(gas, d, hi[d]));
           t.velocity[d] = 0.5 * (t.lo[d] * s.velocity[d][t.faceLo[d]] + t.hi[d] * s.velocity[d][faceHi]);
+          // on a fixed-velocity face: the gradient its momentum balance at rest implies,
+          // dp/dx = -(beta u - betaVelocity) / eps + rho (g - a) (gas weight and drag reaction)
+          auto fixedGradient = [&](int f) {
+            return -(s.beta[d][f] * s.velocity[d][f] - s.betaVelocity[d][f]) / t.eps + t.rho * body[d];
+          };
           double grad = 0;
-          if (t.solvedLo[d] || t.solvedHi[d]) {
-            const double gl = t.solvedLo[d] ? faceGradient(g, s, d, ijk) : faceGradient(g, s, d, hi);
-            const double gh = t.solvedHi[d] ? faceGradient(g, s, d, hi) : gl;
+          if (!(d == 1 && gas.twoDimensional())) {
+            const double gl = t.solvedLo[d] ? faceGradient(g, s, d, ijk) : fixedGradient(t.faceLo[d]);
+            const double gh = t.solvedHi[d] ? faceGradient(g, s, d, hi) : fixedGradient(faceHi);
             grad = 0.5 * (gl + gh);
           }
           t.pressureGradient[d] = grad;
         }
       }
+}
+
+// g - a_box at the current time (box frame)
+Vec3 bodyAcceleration(const Model& model, const State& state) {
+  return model.gravity - Vec3{0, 0, boxMotionAt(model.vibration, state.time).a};
 }
 
 // the CSR weights belong to GasState::couplingPosition; rebuilt when another workspace made them
@@ -106,7 +118,7 @@ void mapDragToGrid(const Model& model, State& state, Workspace& work) {
   const int n = state.nParticles;
   const double V = g.volume(), mu = gas.viscosity;
   std::vector<GasCellCoupling>& table = work.gas.cellCoupling;
-  buildCellCoupling(gas, g, s, table);
+  buildCellCoupling(gas, g, s, bodyAcceleration(model, state), table);
   s.couplingPosition = state.position;
   s.couplingVelocity = state.velocity;
   s.dragCoefficient.resize(n);
@@ -162,7 +174,7 @@ void addDragForces(const Model& model, State& state, Workspace& work) {
   if (s.particleForceStale || static_cast<int>(s.particleForce.size()) != n) {
     const GasGrid g(gas);
     std::vector<GasCellCoupling>& table = work.gas.cellCoupling;
-    buildCellCoupling(gas, g, s, table);
+    buildCellCoupling(gas, g, s, bodyAcceleration(model, state), table);
     ensureParticleWeights(model, state, work);
     const GasParticleWeights& pw = work.gas.particleWeights;
     s.particleForce.assign(n, Vec3{});
