@@ -12,19 +12,19 @@ using namespace vibrobed;
 namespace {
 const char* kBed = R"(
 [box]
-size = [1.65e-3, 0.65e-3, 5e-3]
+size = [1.65e-3, 0.65e-3, 9e-3]
 [[species]]
 name = "bronze"
 density = 8900
 radius = 55e-6
 radius_sigma = 7.5e-6
-count = 500
+count = 1100
 [[species]]
 name = "glass"
 density = 2525
 radius = 55e-6
 radius_sigma = 7.5e-6
-count = 1500
+count = 3300
 [vibration]
 frequency = 55
 amplitude = 0.9e-3
@@ -36,14 +36,17 @@ sort_every = 3
 TEST(Step, DeterministicForFixedThreadCount) {
   for (int threads : {1, 2}) {
     unsigned long long hash[2];
+    int used = 0;
     for (int run = 0; run < 2; ++run) {
       sim::Compiled c = test::compileInline(kBed);
       sim::Workspace work;
       sim::prepareWorkspace(c.model, c.state, work, threads);
       for (int k = 0; k < 1000; ++k) sim::step(c.model, c.state, work);
+      used = work.nThreads;
       hash[run] = sim::stateHash(c.state);
     }
-    std::printf("determinism, %d thread(s): hash %016llx / %016llx\n", threads, hash[0], hash[1]);
+    std::printf("determinism, %d thread(s) asked, %d used: hash %016llx / %016llx\n", threads, used, hash[0], hash[1]);
+    EXPECT_EQ(used, threads);
     EXPECT_EQ(hash[0], hash[1]);
   }
 }
