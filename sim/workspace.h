@@ -18,6 +18,8 @@ struct NeighborList {
   std::vector<int> threadBegin;       // owner ranges per thread, balanced on entries (nThreads + 1)
   long long builds = 0;
   bool valid = false;
+  double maxDisplacement2 = 0;         // [m^2] since the build, measured by the last integration
+  bool displacementFresh = false;      // maxDisplacement2 is up to date (else it is recomputed)
 };
 
 // Particles near a plane: candidate wall contacts, with their tangential history.

@@ -47,7 +47,7 @@ double contactLoop(const Model& model, State& state, Workspace& work, int t, Vec
       const double sum = ri + rad[j];
       const double d2 = norm2(d);
       if (d2 >= sum * sum) {
-        if (kHistory) hist[k] = {};  // contact broken: the spring is released
+        if (kHistory && (hist[k].x != 0 || hist[k].y != 0 || hist[k].z != 0)) hist[k] = {};  // contact broken: spring released
         continue;
       }
       const double dist = std::sqrt(d2);

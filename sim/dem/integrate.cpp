@@ -1,6 +1,9 @@
 // Particle integration (thesis eqs. 2.15-2.17; velocity Verlet as an option). Glued particles
-// (invMass 0) stay where they are: fixed to the box, which is the frame we integrate in.
+// (invMass 0, velocity 0) stay where they are without a branch: fixed to the box, the frame we
+// integrate in. The largest displacement since the neighbor-list build is measured on the way.
 #include "sim/dem/integrate.h"
+
+#include <algorithm>
 
 namespace vibrobed::sim {
 
@@ -14,25 +17,33 @@ void integrateParticles(const Model& model, State& state, Workspace& work) {
   const Vec3* t = state.torque.data();
   const double* im = state.invMass.data();
   const double* ii = state.invInertia.data();
-#pragma omp parallel for num_threads(work.nThreads) schedule(static)
+  const Vec3* x0 = work.neighbors.positionAtBuild.data();
+  double m2 = 0;
+#pragma omp parallel for num_threads(work.nThreads) schedule(static) reduction(max : m2)
   for (int i = 0; i < n; ++i) {
-    if (im[i] == 0) continue;
     v[i] += (dt * im[i]) * f[i];  // eq. 2.15
     x[i] += dt * v[i];            // eq. 2.16
     w[i] += (dt * ii[i]) * t[i];  // eq. 2.17
+    m2 = std::max(m2, norm2(x[i] - x0[i]));
   }
+  work.neighbors.maxDisplacement2 = m2;
+  work.neighbors.displacementFresh = true;
 }
 
 void verletKickDrift(const Model& model, State& state, Workspace& work) {
   const double dt = model.particleTimeStep;
   const int n = state.nParticles;
-#pragma omp parallel for num_threads(work.nThreads) schedule(static)
+  const Vec3* x0 = work.neighbors.positionAtBuild.data();
+  double m2 = 0;
+#pragma omp parallel for num_threads(work.nThreads) schedule(static) reduction(max : m2)
   for (int i = 0; i < n; ++i) {
-    if (state.invMass[i] == 0) continue;
     state.velocity[i] += (0.5 * dt * state.invMass[i]) * state.force[i];
     state.angularVelocity[i] += (0.5 * dt * state.invInertia[i]) * state.torque[i];
     state.position[i] += dt * state.velocity[i];
+    m2 = std::max(m2, norm2(state.position[i] - x0[i]));
   }
+  work.neighbors.maxDisplacement2 = m2;
+  work.neighbors.displacementFresh = true;
 }
 
 void verletKick(const Model& model, State& state, Workspace& work) {
@@ -40,7 +51,6 @@ void verletKick(const Model& model, State& state, Workspace& work) {
   const int n = state.nParticles;
 #pragma omp parallel for num_threads(work.nThreads) schedule(static)
   for (int i = 0; i < n; ++i) {
-    if (state.invMass[i] == 0) continue;
     state.velocity[i] += (0.5 * dt * state.invMass[i]) * state.force[i];
     state.angularVelocity[i] += (0.5 * dt * state.invInertia[i]) * state.torque[i];
   }

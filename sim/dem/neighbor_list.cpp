@@ -221,8 +221,11 @@ double maxDisplacementSinceBuild(const State& state, const Workspace& work) {
 
 bool updateNeighborList(const Model& model, State& state, Workspace& work, bool force) {
   NeighborList& nl = work.neighbors;
+  const double half = 0.5 * model.neighborSkin;
+  const bool fresh = nl.displacementFresh;
+  nl.displacementFresh = false;
   if (!force && nl.valid && static_cast<int>(nl.positionAtBuild.size()) == state.nParticles &&
-      maxDisplacementSinceBuild(state, work) <= 0.5 * model.neighborSkin)
+      (fresh ? nl.maxDisplacement2 : std::pow(maxDisplacementSinceBuild(state, work), 2)) <= half * half)
     return false;
   std::vector<OldContact> contacts = model.tangentialHistory ? collectHistory(work) : std::vector<OldContact>{};
   std::vector<OldWall> walls = model.tangentialHistory ? collectWallHistory(work) : std::vector<OldWall>{};
