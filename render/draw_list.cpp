@@ -1,0 +1,260 @@
+// buildDrawList: particles, walls, gas arrows and field underlay as float arrays in the lab frame
+// (box frame + boxMotionAt(t).z, thesis eq. 2.22), so the plate and glued particles move.
+#include "render/draw_list.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/vibration.h"
+
+namespace vibrobed::render {
+
+namespace {
+
+using sim::Vec3;
+
+constexpr std::array<float, 4> kEdgeColor{0.35f, 0.38f, 0.42f, 1.0f};
+constexpr std::array<float, 4> kPlateColor{0.30f, 0.32f, 0.36f, 1.0f};
+constexpr std::array<float, 4> kPlaneColor{0.55f, 0.60f, 0.70f, 0.35f};
+constexpr Rgb kGluedColor{0.45f, 0.45f, 0.48f};
+
+void push3(std::vector<float>& v, double x, double y, double z) {
+  v.push_back(float(x));
+  v.push_back(float(y));
+  v.push_back(float(z));
+}
+void push4(std::vector<float>& v, const std::array<float, 4>& c) { v.insert(v.end(), c.begin(), c.end()); }
+
+double quantityOf(ColorMode mode, const sim::State& s, int i) {
+  switch (mode) {
+    case ColorMode::Speed: return norm(s.velocity[i]);
+    case ColorMode::VerticalVelocity: return s.velocity[i].z;
+    case ColorMode::Height: return s.position[i].z;
+    case ColorMode::Species: break;
+  }
+  return 0;
+}
+
+const char* labelOf(ColorMode mode) {
+  switch (mode) {
+    case ColorMode::Speed: return "speed (box frame) [m/s]";
+    case ColorMode::VerticalVelocity: return "v_z (box frame) [m/s]";
+    case ColorMode::Height: return "height above plate [m]";
+    case ColorMode::Species: break;
+  }
+  return "species";
+}
+
+bool isBoxFace(const sim::Plane& p, const Vec3& size) {
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(std::abs(p.normal[a]) - 1) > 1e-9) continue;
+    if (p.normal[a] > 0) return std::abs(p.offset) <= 1e-12 * (1 + size[a]);
+    return std::abs(p.offset + size[a]) <= 1e-9 * size[a];
+  }
+  return false;
+}
+
+// the polygon where a plane cuts the box, as a triangle fan
+void addPlanePolygon(const sim::Plane& p, const Vec3& L, double boxZ, DrawList& out) {
+  std::vector<Vec3> points;
+  for (int a = 0; a < 3; ++a)
+    for (int c = 0; c < 4; ++c) {
+      Vec3 lo, hi;
+      const int b = (a + 1) % 3, d = (a + 2) % 3;
+      lo[b] = hi[b] = (c & 1) ? L[b] : 0;
+      lo[d] = hi[d] = (c & 2) ? L[d] : 0;
+      hi[a] = L[a];
+      const double fl = dot(p.normal, lo) - p.offset, fh = dot(p.normal, hi) - p.offset;
+      if ((fl < 0) == (fh < 0) || fl == fh) continue;
+      points.push_back(lo + (fl / (fl - fh)) * (hi - lo));
+    }
+  if (points.size() < 3) return;
+  Vec3 centre;
+  for (const Vec3& q : points) centre += q;
+  centre *= 1.0 / double(points.size());
+  const Vec3 helper = std::abs(p.normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  const Vec3 u = cross(p.normal, helper), w = cross(p.normal, u);
+  std::sort(points.begin(), points.end(), [&](const Vec3& a, const Vec3& b) {
+    return std::atan2(dot(a - centre, w), dot(a - centre, u)) < std::atan2(dot(b - centre, w), dot(b - centre, u));
+  });
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Vec3& a = points[i];
+    const Vec3& b = points[(i + 1) % points.size()];
+    for (const Vec3* q : {static_cast<const Vec3*>(&centre), &a, &b}) {
+      push3(out.wallTriangles, q->x, q->y, q->z + boxZ);
+      push4(out.wallTriangleColors, kPlaneColor);
+    }
+  }
+}
+
+// an axis-aligned solid block, 12 triangles
+void addBlock(const Vec3& lo, const Vec3& hi, const std::array<float, 4>& color, DrawList& out) {
+  const auto corner = [&](int m) { return Vec3{(m & 1) ? hi.x : lo.x, (m & 2) ? hi.y : lo.y, (m & 4) ? hi.z : lo.z}; };
+  static const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+  for (const auto& f : faces)
+    for (int t : {0, 1, 2, 0, 2, 3}) {
+      const Vec3 q = corner(f[t]);
+      push3(out.wallTriangles, q.x, q.y, q.z);
+      push4(out.wallTriangleColors, color);
+    }
+}
+
+void addWalls(const sim::Model& model, double boxZ, DrawList& out) {
+  const Vec3 L = model.box.size;
+  for (int a = 0; a < 3; ++a)  // the 12 box edges
+    for (int c = 0; c < 4; ++c) {
+      Vec3 lo, hi;
+      const int b = (a + 1) % 3, d = (a + 2) % 3;
+      lo[b] = hi[b] = (c & 1) ? L[b] : 0;
+      lo[d] = hi[d] = (c & 2) ? L[d] : 0;
+      hi[a] = L[a];
+      push3(out.lines, lo.x, lo.y, lo.z + boxZ);
+      push3(out.lines, hi.x, hi.y, hi.z + boxZ);
+      push4(out.lineColors, kEdgeColor);
+      push4(out.lineColors, kEdgeColor);
+    }
+  for (const sim::Plane& p : model.planes) {
+    if (!isBoxFace(p, L)) {
+      addPlanePolygon(p, L, boxZ, out);
+    } else if (p.normal.z > 0.5) {  // the vibrating bottom plate, drawn as a solid slab
+      const double t = kPlateThicknessFraction * L.z;
+      addBlock({0, 0, boxZ - t}, {L.x, L.y, boxZ}, kPlateColor, out);
+    }
+  }
+}
+
+// the field averaged over y (or one y slice), colormapped, on the back of the box
+void addField(const GasGrid& g, const ViewOptions& view, double boxZ, const sim::Box& box, DrawList& out) {
+  const std::vector<double>* source = view.field == FieldQuantity::VoidFraction ? g.voidFraction
+                                      : view.field == FieldQuantity::Pressure   ? g.pressure
+                                                                                : nullptr;
+  if (view.field == FieldQuantity::GasSpeed && !g.velocity) return;
+  if (view.field != FieldQuantity::GasSpeed && !source) return;
+  const auto value = [&](int i, int j, int k) {
+    const int c = i + g.nx * (j + g.ny * k);
+    return source ? (*source)[c] : norm((*g.velocity)[c]);
+  };
+  const int j0 = view.fieldSlice < 0 ? 0 : std::min(view.fieldSlice, g.ny - 1);
+  const int j1 = view.fieldSlice < 0 ? g.ny : j0 + 1;
+  std::vector<double> plane(size_t(g.nx) * g.nz);
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) {
+      double sum = 0;
+      for (int j = j0; j < j1; ++j) sum += value(i, j, k);
+      plane[i + g.nx * k] = sum / (j1 - j0);
+    }
+  const auto [lo, hi] = std::minmax_element(plane.begin(), plane.end());
+  LegendRange& legend = out.fieldLegend;
+  legend = {true, view.field == FieldQuantity::VoidFraction ? "void fraction [-]"
+                  : view.field == FieldQuantity::Pressure   ? "pressure [Pa]"
+                                                            : "gas speed [m/s]",
+            *lo, *hi, Colormap::Viridis};
+  FieldImage& f = out.field;
+  f.width = g.nx;
+  f.height = g.nz;
+  f.rgba.resize(plane.size() * 4);
+  for (size_t c = 0; c < plane.size(); ++c) {
+    const Rgb rgb = colormap(legend.map, legend.normalized(plane[c]));
+    for (int k = 0; k < 3; ++k) f.rgba[c * 4 + k] = std::uint8_t(std::lround(rgb[k] * 255));
+    f.rgba[c * 4 + 3] = 255;
+  }
+  const float y = float(box.size.y);
+  f.lower = {float(g.origin.x), y, float(g.origin.z + boxZ)};
+  f.upper = {float(g.origin.x + g.nx * g.cellSize.x), y, float(g.origin.z + g.nz * g.cellSize.z + boxZ)};
+  f.opacity = view.fieldOpacity;
+}
+
+// arrows at cell centres (every arrowStride-th cell in x and z), velocity averaged over y
+void addArrows(const GasGrid& g, const ViewOptions& view, double boxZ, DrawList& out) {
+  if (!g.velocity) return;
+  const int stride = std::max(1, view.arrowStride);
+  std::vector<Vec3> mean;
+  std::vector<Vec3> base;
+  double maxSpeed = 0;
+  for (int k = stride / 2; k < g.nz; k += stride)
+    for (int i = stride / 2; i < g.nx; i += stride) {
+      Vec3 u;
+      for (int j = 0; j < g.ny; ++j) u += (*g.velocity)[i + g.nx * (j + g.ny * k)];
+      u *= 1.0 / std::max(1, g.ny);
+      mean.push_back(u);
+      base.push_back({g.origin.x + (i + 0.5) * g.cellSize.x, g.origin.y + 0.5 * g.ny * g.cellSize.y,
+                      g.origin.z + (k + 0.5) * g.cellSize.z + boxZ});
+      maxSpeed = std::max(maxSpeed, norm(u));
+    }
+  for (size_t a = 0; a < mean.size(); ++a) {
+    push3(out.arrowBase, base[a].x, base[a].y, base[a].z);
+    const Vec3 v = view.arrowScale * mean[a];
+    push3(out.arrowVector, v.x, v.y, v.z);
+    const Rgb c = colormap(Colormap::Viridis, maxSpeed > 0 ? norm(mean[a]) / maxSpeed : 0);
+    out.arrowColor.insert(out.arrowColor.end(), c.begin(), c.end());
+  }
+}
+
+}  // namespace
+
+DrawList buildDrawList(const sim::Model& model, const sim::State& state, const ViewOptions& view,
+                       const GasGrid* gas) {
+  DrawList out;
+  const double boxZ = sim::boxMotionAt(model.vibration, state.time).z;
+  out.boxZ = boxZ;
+  const Vec3 L = model.box.size;
+  out.boundsLo = {0.f, 0.f, float(-kPlateThicknessFraction * L.z)};
+  out.boundsHi = {float(L.x), float(L.y), float(L.z + 2 * model.vibration.amplitude)};
+
+  // which particles are kept (clip plane), and the legend range over the kept mobile ones
+  const int n = state.nParticles;
+  std::vector<int> kept;
+  kept.reserve(n);
+  for (int i = 0; i < n; ++i)
+    if (!view.clip || dot(view.clipNormal, state.position[i]) >= view.clipOffset) kept.push_back(i);
+  LegendRange& legend = out.legend;
+  if (view.color != ColorMode::Species) {
+    legend.visible = true;
+    legend.label = labelOf(view.color);
+    legend.map = view.color == ColorMode::VerticalVelocity ? Colormap::CoolWarm : Colormap::Viridis;
+    if (view.autoRange) {
+      double lo = 1e300, hi = -1e300;
+      for (int i : kept)
+        if (state.invMass[i] > 0) {
+          const double q = quantityOf(view.color, state, i);
+          lo = std::min(lo, q);
+          hi = std::max(hi, q);
+        }
+      if (lo > hi) lo = hi = 0;
+      if (view.color == ColorMode::VerticalVelocity) hi = std::max(std::abs(lo), std::abs(hi)), lo = -hi;
+      if (view.color == ColorMode::Speed) lo = 0;
+      legend.lo = lo;
+      legend.hi = hi;
+    } else {
+      legend.lo = view.rangeLo;
+      legend.hi = view.rangeHi;
+    }
+  }
+
+  out.center.reserve(3 * kept.size());
+  out.radius.reserve(kept.size());
+  out.color.reserve(3 * kept.size());
+  for (int i : kept) {
+    const Vec3& p = state.position[i];
+    push3(out.center, p.x, p.y, p.z + boxZ);
+    out.radius.push_back(float(state.radius[i]));
+    Rgb c;
+    const int s = state.species[i];
+    if (view.color == ColorMode::Species)
+      c = s >= 0 && s < int(model.species.size()) ? model.species[s].color : kGluedColor;
+    else if (state.invMass[i] == 0)
+      c = kGluedColor;
+    else
+      c = colormap(legend.map, legend.normalized(quantityOf(view.color, state, i)));
+    out.color.insert(out.color.end(), c.begin(), c.end());
+  }
+
+  if (view.walls) addWalls(model, boxZ, out);
+  if (gas && gas->cells() > 0) {
+    if (view.field != FieldQuantity::None) addField(*gas, view, boxZ, model.box, out);
+    if (view.gasArrows) addArrows(*gas, view, boxZ, out);
+  }
+  return out;
+}
+
+}  // namespace vibrobed::render
