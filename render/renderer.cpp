@@ -89,7 +89,7 @@ void Renderer::draw(const DrawList& list, const Camera& camera, int width, int h
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   if (!list.arrowBase.empty()) {
     glDisable(GL_DEPTH_TEST);  // arrows stay visible in front of the bed
-    const float halfWidth = style.arrowWidth > 0 ? style.arrowWidth : (list.boundsHi[0] - list.boundsLo[0]) / 150;
+    const float halfWidth = style.arrowWidth > 0 ? style.arrowWidth : (list.boundsHi[0] - list.boundsLo[0]) / 90;
     arrows_->draw(list, matrices_, halfWidth);
     glEnable(GL_DEPTH_TEST);
   }

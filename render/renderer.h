@@ -17,7 +17,7 @@ class FieldPass;
 struct RenderStyle {
   std::array<float, 3> background{0.96f, 0.96f, 0.95f};
   bool legendBar = true;       // a colour bar at the right edge (no text; the GUI labels it)
-  float arrowWidth = 0;        // arrow half-width [m]; 0 = 1/150 of the box width
+  float arrowWidth = 0;        // arrow half-width [m]; 0 = 1/90 of the box width
 };
 
 class Renderer {
