@@ -37,6 +37,7 @@ void ParticlePass::draw(const DrawList& list, const CameraMatrices& m) {
   glUniformMatrix4fv(glGetUniformLocation(program_, "u_projection"), 1, GL_FALSE, m.projection.data());
   glUniform1i(glGetUniformLocation(program_, "u_orthographic"), m.orthographic ? 1 : 0);
   glUniform3f(glGetUniformLocation(program_, "u_lightDirection"), -0.371f, 0.557f, 0.743f);
+  glUniform3f(glGetUniformLocation(program_, "u_halfway"), -0.198f, 0.298f, 0.934f);  // normalize(light + z)
   glBindVertexArray(vao_);
   upload(center_, list.center);
   upload(radius_, list.radius);

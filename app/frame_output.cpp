@@ -1,0 +1,2 @@
+// Headless PNG frames and movies of a run (OSMesa).
+#include "render/draw_list.h"
