@@ -9,5 +9,7 @@ namespace vibrobed::app {
 void registerRunCommand(CLI::App& root, int& exitCode);      // app/headless_run.cpp
 void registerScenesCommand(CLI::App& root, int& exitCode);   // app/scenes_command.cpp
 void registerBenchCommand(CLI::App& root, int& exitCode);    // app/bench.cpp
+// `vibrobed gui [SCENE]`; also sets the root callback so `vibrobed` alone opens the GUI.
+void registerGuiCommand(CLI::App& root, int& exitCode);      // app/gui_app.cpp
 
 }  // namespace vibrobed::app

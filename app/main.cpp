@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app::registerRunCommand(root, exitCode);
   app::registerScenesCommand(root, exitCode);
   app::registerBenchCommand(root, exitCode);
+  app::registerGuiCommand(root, exitCode);  // and the GUI when no subcommand is given
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -26,9 +27,6 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vibrobed: error: %s\n", e.what());
     return 1;
-  }
-  if (root.get_subcommands().empty()) {
-    std::printf("%s", root.help().c_str());
   }
   return exitCode;
 }

@@ -64,9 +64,9 @@ Renderer::Renderer()
 
 Renderer::~Renderer() = default;
 
-void Renderer::draw(const DrawList& list, const Camera& camera, int width, int height) {
+void Renderer::draw(const DrawList& list, const Camera& camera, int width, int height, int x, int y) {
   matrices_ = cameraMatrices(camera, list.boundsLo, list.boundsHi, float(width) / float(std::max(height, 1)));
-  glViewport(0, 0, width, height);
+  glViewport(x, y, width, height);
   glClearColor(style.background[0], style.background[1], style.background[2], 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);

@@ -27,8 +27,9 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Clears and draws into the bound framebuffer's viewport (0, 0, width, height).
-  void draw(const DrawList& list, const Camera& camera, int width, int height);
+  // Clears the bound framebuffer and draws into the viewport (x, y, width, height), GL's origin
+  // at the lower left.
+  void draw(const DrawList& list, const Camera& camera, int width, int height, int x = 0, int y = 0);
   CameraMatrices lastMatrices() const { return matrices_; }
   RenderStyle style;
 

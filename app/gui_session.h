@@ -1,0 +1,98 @@
+// The GUI's running simulation: Model/State/Workspace, pending controls, view, plots and the
+// script hook. Kept apart from the window so panels and scripts edit the same struct.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/draw_list.h"
+#include "sim/controls.h"
+#include "sim/model.h"
+#include "sim/state.h"
+#include "sim/workspace.h"
+
+namespace vibrobed::app {
+
+struct GuiOptions {
+  std::string scene = "default";   // preset name or path
+  std::vector<std::string> sets;   // --set key=value
+  int frames = 0;                  // run N frames, then screenshot (if asked) and exit
+  std::string screenshot;          // PNG of the window at the end
+  std::string script;              // commands (or a file of them), see runGuiCommand
+  int threads = 1;                 // llvmpipe shares the cores: OpenMP barriers spin against it
+  int width = 1280, height = 800;
+  double demoTime = 0.5;           // headless fallback: simulated seconds of the demo
+  std::string demoOut = "out/demo";
+};
+
+// A rolling series for ImGui::PlotLines.
+struct Series {
+  std::vector<float> values;
+  size_t capacity = 400;
+  void push(float v) {
+    if (values.size() == capacity) values.erase(values.begin());
+    values.push_back(v);
+  }
+};
+
+struct GuiSession {
+  // the scene and what a reset reloads
+  std::string scenePath;
+  std::vector<std::string> sets;        // from the command line (dropped when another scene is picked)
+  std::vector<int> resetCounts;         // particles per species, applied on reset
+  std::array<float, 3> resetBoxMm{};    // box size [mm], applied on reset
+  int threads = 2;
+
+  sim::Model model;
+  sim::State state;
+  sim::Workspace work;
+
+  // controls: sliders edit `pending`; applyControls runs once per frame when `pendingChanged`
+  sim::Controls pending;
+  bool pendingChanged = false;
+  bool holdGamma = false;
+  double heldGamma = 0;
+  std::string controlError;             // last SceneError from applyControls
+
+  bool playing = true;
+  int stepsPerFrame = 0;                // 0 = real-time budget
+  float budgetMs = 30;                  // stepping time per frame when stepsPerFrame == 0
+  int singleSteps = 0;                  // steps to take this frame while paused
+  std::string banner;                   // instability diagnosis; the run is paused
+
+  render::ViewOptions view;
+  render::Camera camera;
+  render::LegendRange legend;           // of the last draw list, for the panel
+
+  // statistics
+  Series hRel, bedHeight, gap;          // [mm]
+  double simPerWall = 0;                // simulated seconds per wall second
+  double lastStepWall = 0;              // wall seconds spent stepping in the last frame
+  long long frame = 0;
+
+  // actions requested by panels or the script, done by the loop
+  bool resetRequested = false;
+  std::string loadRequested;            // scene path to load
+  std::string screenshotRequested;      // PNG path
+  bool recording = false;
+  int recordFrame = 0;
+  std::string recordDir = "out/record";
+  bool quitRequested = false;
+
+  void load(const std::string& path, const std::vector<std::string>& overrides);
+  void reset();
+  void applyPending();                  // applyControls + Workspace rebuild, errors to controlError
+  void advance();                       // steps within the budget (or single steps), catches Instability
+  void sample();                        // bed statistics into the plots
+  std::vector<std::string> resetOverrides() const;
+};
+
+// Executes a script command ("set frequency 60", "step 10", "screenshot a.png", ...); returns the
+// number of frames to wait before the next command, or throws std::runtime_error on a bad command.
+int runGuiCommand(GuiSession& session, const std::string& command);
+
+// The panels (app/gui_panels.cpp): side bar with scene, controls, view and statistics.
+void drawPanels(GuiSession& session, float width, float height);
+
+}  // namespace vibrobed::app

@@ -1,0 +1,86 @@
+// applyControls: validated changes of vibration, friction, restitution and stiffness on a running model.
+#include "sim/controls.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "sim/errors.h"
+#include "sim/scene/compile_scene.h"
+
+namespace vibrobed::sim {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void check(bool ok, const std::string& key, const std::string& allowed, const std::string& message) {
+  if (!ok) throw SceneError("", key, 0, allowed, message);
+}
+
+// re-derive one pair with new k_n / e_n / mu, keeping e_t and a k_t that the scene gave explicitly
+PairParameters rederive(const PairParameters& p, double kn, double en, double mu) {
+  const double automaticKt =
+      derivePair(p.normalStiffness, 0, p.restitutionNormal, p.restitutionTangential, p.friction).tangentialStiffness;
+  const bool givenKt = std::abs(p.tangentialStiffness - automaticKt) > 1e-9 * automaticKt;
+  return derivePair(kn, givenKt ? p.tangentialStiffness : 0, en, p.restitutionTangential, mu);
+}
+
+}  // namespace
+
+Controls currentControls(const Model& m) {
+  Controls c;
+  c.frequency = m.vibration.frequency;
+  c.amplitude = m.vibration.amplitude;
+  if (!m.pairs.empty()) {
+    c.friction = m.pairs[0].friction;
+    c.restitution = m.pairs[0].restitutionNormal;
+    c.normalStiffness = m.pairs[0].normalStiffness;
+  }
+  if (!m.wallPairs.empty()) c.wallFriction = m.wallPairs[0].friction;
+  return c;
+}
+
+void applyControls(const Controls& c, Model& model, State& state) {
+  const Controls now = currentControls(model);
+  check(std::isfinite(c.frequency) && c.frequency >= 0 && c.frequency <= 1e4, "vibration.frequency", "[0, 1e4] Hz",
+        "frequency out of range");
+  check(std::isfinite(c.amplitude) && c.amplitude >= 0 && 2 * c.amplitude <= model.box.size.z, "vibration.amplitude",
+        "[0, " + fmt(model.box.size.z / 2) + "] m", "the plate stroke 2A must fit in the box");
+  check(c.friction >= 0 && c.friction <= 1000, "contact.friction", "[0, 1000]", "friction out of range");
+  check(c.wallFriction >= 0 && c.wallFriction <= 1000, "contact.wall_friction", "[0, 1000]", "friction out of range");
+  check(c.restitution > 0 && c.restitution <= 1, "contact.restitution_normal", "(0, 1]", "restitution out of range");
+  check(c.normalStiffness > 0 && c.normalStiffness <= 1e9, "contact.normal_stiffness", "(0, 1e9] N/m",
+        "stiffness out of range");
+  check(c.gasPressure == now.gasPressure || model.gas.enabled, "gas.pressure", "the gas solver",
+        "gas pressure needs the gas solver, which this build does not have yet");
+
+  Model next = model;
+  Vibration& v = next.vibration;
+  if (c.frequency != now.frequency && c.frequency > 0 && now.frequency > 0 && state.time > v.startTime) {
+    // keep the phase omega (t - t0) continuous: the plate does not jump in its cycle
+    v.startTime = state.time - (state.time - v.startTime) * now.frequency / c.frequency;
+  }
+  v.frequency = c.frequency;
+  v.amplitude = c.amplitude;
+
+  const bool pairsChange = c.friction != now.friction || c.restitution != now.restitution ||
+                           c.normalStiffness != now.normalStiffness;
+  const bool wallsChange = c.wallFriction != now.wallFriction || c.restitution != now.restitution ||
+                           c.normalStiffness != now.normalStiffness;
+  if (pairsChange)
+    for (PairParameters& p : next.pairs)
+      p = rederive(p, c.normalStiffness, c.restitution != now.restitution ? c.restitution : p.restitutionNormal,
+                   c.friction != now.friction ? c.friction : p.friction);
+  if (wallsChange)
+    for (PairParameters& p : next.wallPairs)
+      p = rederive(p, c.normalStiffness, c.restitution != now.restitution ? c.restitution : p.restitutionNormal,
+                   c.wallFriction != now.wallFriction ? c.wallFriction : p.friction);
+  if (pairsChange || wallsChange) finalizeTimeStep(next, 0, "contact.normal_stiffness");
+  model = std::move(next);
+}
+
+}  // namespace vibrobed::sim
