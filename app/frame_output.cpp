@@ -52,6 +52,7 @@ FrameOutput::FrameOutput(const FrameOptions& options, const sim::Model& model, d
                          std::string outputDir)
     : options_(options), start_(startTime), end_(model.endTime) {
   if (!enabled()) return;
+  tolerance_ = std::max(1e-12, 0.5 * model.particleTimeStep * std::max(1, model.particleStepsPerGasStep));
   if (options_.color == "speed") view_.color = render::ColorMode::Speed;
   else if (options_.color == "vz") view_.color = render::ColorMode::VerticalVelocity;
   else if (options_.color == "height") view_.color = render::ColorMode::Height;
@@ -86,7 +87,7 @@ double FrameOutput::frameTime(long long k) const {
 
 bool FrameOutput::done() const {
   if (options_.frames > 0 && written_ >= options_.frames) return true;
-  return next_ > end_ + 1e-9 * std::max(1.0, std::abs(end_));
+  return next_ > end_ + tolerance_;
 }
 
 void FrameOutput::capture(const sim::Model& model, const sim::State& state) {
@@ -97,7 +98,7 @@ void FrameOutput::capture(const sim::Model& model, const sim::State& state) {
   std::snprintf(name, sizeof name, "frame_%05d.png", written_);
   render::writePng((fs::path(framesDir_) / name).string(), gl_->context.read());
   ++written_;
-  while (next_ <= state.time + 1e-12 && !done()) next_ = frameTime(++index_);
+  while (next_ <= state.time + tolerance_ && !done()) next_ = frameTime(++index_);
   if (done()) next_ = std::numeric_limits<double>::infinity();
 }
 

@@ -37,7 +37,7 @@ class FrameOutput {
   FrameOutput(const FrameOptions& options, const sim::Model& model, double startTime, std::string outputDir);
   ~FrameOutput();
   bool enabled() const { return options_.requested(); }
-  bool wantsFrameAt(double t) const { return enabled() && !done() && t >= next_ - 1e-12; }
+  bool wantsFrameAt(double t) const { return enabled() && !done() && t >= next_ - tolerance_; }
   double nextFrameTime() const { return next_; }  // +inf when no frame is left
   // renders the state, writes the next PNG and moves on to the first frame time after state.time
   void capture(const sim::Model& model, const sim::State& state);
@@ -53,6 +53,7 @@ class FrameOutput {
   render::ViewOptions view_;
   render::Camera camera_;
   double start_ = 0, end_ = 0, period_ = 0, vibrationStart_ = 0, spacing_ = 0, next_ = 0;
+  double tolerance_ = 1e-12;  // half a gas step DT: a frame time counts as reached within it
   long long index_ = 0;  // frame time index of next_
   int written_ = 0;
   std::string framesDir_;

@@ -54,8 +54,10 @@ int runHeadless(const RunOptions& opt) {
   std::string status = "completed", diagnosis;
   int exitCode = 0;
   const double eps = 0.5 * model.particleTimeStep;
+  FrameOutput frames(opt.frames, model, std::max(0.0, state.time), out);  // no GL unless frames are asked for
   try {
     while (state.time < model.endTime - eps) {
+      if (frames.wantsFrameAt(state.time)) frames.capture(model, state);
       if (state.time >= nextOutput - eps) {
         stats.writeRow(model, state, work);
         nextOutput += model.outputInterval;
@@ -67,6 +69,7 @@ int runHeadless(const RunOptions& opt) {
       }
     }
     stats.writeRow(model, state, work);
+    if (frames.wantsFrameAt(state.time)) frames.capture(model, state);
   } catch (const sim::Instability& e) {
     status = "unstable";
     diagnosis = e.what();
@@ -74,6 +77,8 @@ int runHeadless(const RunOptions& opt) {
   }
   const double seconds = wall();
   if (!opt.quiet) progress(state.time, model.endTime, seconds, true);
+  if (!frames.finish() && exitCode == 0) exitCode = 1;
+  if (frames.framesWritten() > 0) std::fprintf(stderr, "vibrobed: %d frames in %s\n", frames.framesWritten(), frames.framesDir().c_str());
 
   const sim::Profile& p = work.profile;
   const double particleSteps = static_cast<double>(p.steps) * state.nParticles;
@@ -117,6 +122,7 @@ void registerRunCommand(CLI::App& root, int& exitCode) {
   cmd->add_option("--out", opt->out, "Output folder (default out/<scene>)");
   cmd->add_option("--threads", opt->threads, "OpenMP threads")->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
+  addFrameOptions(*cmd, opt->frames);
   cmd->callback([opt, &exitCode]() { exitCode = runHeadless(*opt); });
 }
 

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "app/frame_output.h"
+
 namespace vibrobed::app {
 
 struct RunOptions {
@@ -12,6 +14,7 @@ struct RunOptions {
   std::string out;                   // --out, default out/<scene stem>
   int threads = 2;                   // --threads
   bool quiet = false;                // no progress line
+  FrameOptions frames;               // --frames/--fps/--size/--movie/--phase-locked (app/frame_output.h)
 };
 
 // Returns the process exit code: 0 done, 3 unstable (files complete, diagnosis printed).
