@@ -18,7 +18,7 @@
   X(glDeleteShader) X(glDeleteTextures) X(glDeleteVertexArrays) X(glDepthFunc) X(glDepthMask)        \
   X(glDisable) X(glDrawArrays) X(glDrawArraysInstanced) X(glEnable) X(glEnableVertexAttribArray)     \
   X(glFinish) X(glFramebufferRenderbuffer) X(glGenBuffers) X(glGenFramebuffers)                      \
-  X(glGenRenderbuffers) X(glGenTextures) X(glGenVertexArrays) X(glGetError) X(glGetIntegerv)         \
+  X(glGenRenderbuffers) X(glGenTextures) X(glGenVertexArrays) X(glGetError) X(glGetFloatv) X(glGetIntegerv)         \
   X(glGetProgramInfoLog) X(glGetProgramiv) X(glGetShaderInfoLog) X(glGetShaderiv) X(glGetString)     \
   X(glGetUniformLocation) X(glLinkProgram) X(glPixelStorei) X(glReadBuffer) X(glReadPixels)         \
   X(glRenderbufferStorage) X(glShaderSource) X(glTexImage2D) X(glTexParameteri) X(glUniform1f)       \
@@ -68,6 +68,7 @@ VIBROBED_GL_FUNCTIONS(VIBROBED_GL_DECLARE)
 #define glGenTextures vibrobed_glGenTextures
 #define glGenVertexArrays vibrobed_glGenVertexArrays
 #define glGetError vibrobed_glGetError
+#define glGetFloatv vibrobed_glGetFloatv
 #define glGetIntegerv vibrobed_glGetIntegerv
 #define glGetProgramInfoLog vibrobed_glGetProgramInfoLog
 #define glGetProgramiv vibrobed_glGetProgramiv

@@ -17,10 +17,11 @@ class ParticlePass {
  public:
   ParticlePass();
   ~ParticlePass();
-  void draw(const DrawList& list, const CameraMatrices& m);
+  void draw(const DrawList& list, const CameraMatrices& m, int viewportHeight);
 
  private:
-  GLuint program_ = 0, vao_ = 0, corners_ = 0, center_ = 0, radius_ = 0, color_ = 0;
+  GLuint program_ = 0, vao_ = 0, pointVao_ = 0, corners_ = 0, center_ = 0, radius_ = 0, color_ = 0;
+  float maxPointSize_ = 1;  // [px] GL_POINT_SIZE_RANGE
 };
 
 class WallPass {

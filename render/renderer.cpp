@@ -83,7 +83,7 @@ void Renderer::draw(const DrawList& list, const Camera& camera, int width, int h
     glDisable(GL_BLEND);
   }
   walls_->drawOpaque(list, matrices_);
-  particles_->draw(list, matrices_);
+  particles_->draw(list, matrices_, height);
 
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);

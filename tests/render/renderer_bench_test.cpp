@@ -1,12 +1,13 @@
 // Frame rate of render/renderer.cpp through OSMesa: 30,000 particles at 1280 x 720 (docs/benchmarks.md).
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
-#include "render/gl.h"
 #include "render/gl_context.h"
 #include "render/renderer.h"
 
@@ -36,39 +37,51 @@ void thirtyThousand(sim::Model& model, sim::State& state) {
   }
 }
 
-void benchmark(int width, int height, bool read) {
+double cpuSeconds() {  // all threads of the process (llvmpipe's too)
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void benchmark(int width, int height, CameraMode mode) {
+  const bool read = true;
   sim::Model model;
   sim::State state;
   thirtyThousand(model, state);
   OsmesaContext context(width, height);
   Renderer renderer;
   Camera camera;
+  camera.mode = mode;
   const int frames = 30;
   double build = 0, draw = 0;
   RgbaImage image;
-  for (int f = -2; f < frames; ++f) {  // two warm-up frames
+  double cpu = 0;
+  for (int f = -5; f < frames; ++f) {  // warm-up frames (llvmpipe compiles shader variants lazily)
+    if (f == 0) cpu = cpuSeconds();
     state.time = f * 1e-3;
     const auto t0 = std::chrono::steady_clock::now();
     const DrawList list = buildDrawList(model, state, {});
     const auto t1 = std::chrono::steady_clock::now();
     renderer.draw(list, camera, width, height);
-    if (read) image = context.read();
-    else glFinish();
+    image = context.read();
     const auto t2 = std::chrono::steady_clock::now();
     if (f >= 0) {
       build += std::chrono::duration<double>(t1 - t0).count();
       draw += std::chrono::duration<double>(t2 - t1).count();
     }
   }
-  std::printf("30000 particles %dx%d: %.1f frames/s (buildDrawList %.2f ms, draw%s %.2f ms)\n", width, height,
-              frames / (build + draw), 1e3 * build / frames, read ? "+read" : "", 1e3 * draw / frames);
-  if (const char* dir = std::getenv("VIBROBED_RENDER_TEST_DIR"); dir && read)
+  cpu = cpuSeconds() - cpu;
+  // on a shared machine the wall clock depends on the load; CPU time per frame does not
+  std::printf("30000 particles %dx%d %s: %.1f frames/s (buildDrawList %.2f ms, draw + read back %.2f ms), "
+              "%.1f CPU ms/frame\n", width, height, mode == CameraMode::Front ? "front" : "orbit",
+              frames / (build + draw), 1e3 * build / frames, 1e3 * draw / frames, 1e3 * cpu / frames);
+  if (const char* dir = std::getenv("VIBROBED_RENDER_TEST_DIR"); dir && mode == CameraMode::Front)
     writePng(std::string(dir) + "/thirty_thousand.png", image);
 }
 
 TEST(RendererStress, ThirtyThousandParticles1280x720) {
-  benchmark(1280, 720, false);
-  benchmark(1280, 720, true);
+  benchmark(1280, 720, CameraMode::Front);
+  benchmark(1280, 720, CameraMode::Orbit);
 }
 
 }  // namespace
