@@ -96,13 +96,18 @@ void FrameOutput::capture(const sim::Model& model, const sim::State& state) {
   gl_->renderer.draw(render::buildDrawList(model, state, view_), camera_, options_.width, options_.height);
   char name[32];
   std::snprintf(name, sizeof name, "frame_%05d.png", written_);
-  render::writePng((fs::path(framesDir_) / name).string(), gl_->context.read());
+  // PNG encoding (~100 ms at 1280x720 with stb) runs on another thread while the run steps on
+  if (writing_.valid()) writing_.get();
+  writing_ = std::async(std::launch::async, [image = gl_->context.read(), path = (fs::path(framesDir_) / name).string()] {
+    render::writePng(path, image);
+  });
   ++written_;
   while (next_ <= state.time + tolerance_ && !done()) next_ = frameTime(++index_);
   if (done()) next_ = std::numeric_limits<double>::infinity();
 }
 
 bool FrameOutput::finish() {
+  if (writing_.valid()) writing_.get();
   if (!enabled() || options_.movie.empty()) return true;
   if (written_ == 0) {
     std::fprintf(stderr, "vibrobed: --movie %s: no frames were written\n", options_.movie.c_str());

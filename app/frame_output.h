@@ -1,6 +1,7 @@
 // Headless PNG frames (and an ffmpeg movie) of a run through the OSMesa renderer: the options
 // --frames/--fps/--size/--movie/--phase-locked/--phase and the small API the run loop calls.
 #pragma once
+#include <future>
 #include <memory>
 #include <string>
 
@@ -41,7 +42,7 @@ class FrameOutput {
   double nextFrameTime() const { return next_; }  // +inf when no frame is left
   // renders the state, writes the next PNG and moves on to the first frame time after state.time
   void capture(const sim::Model& model, const sim::State& state);
-  // encodes the movie if asked; returns false (with a message on stderr) when ffmpeg is missing or fails
+  // waits for the last PNG, encodes the movie if asked; returns false (with a message on stderr) when ffmpeg is missing or fails
   bool finish();
   int framesWritten() const { return written_; }
   std::string framesDir() const { return framesDir_; }
@@ -59,6 +60,7 @@ class FrameOutput {
   std::string framesDir_;
   struct Gl;
   std::unique_ptr<Gl> gl_;
+  std::future<void> writing_;  // the previous frame's PNG encoding, overlapped with the next steps
 };
 
 // True when `ffmpeg -version` runs.

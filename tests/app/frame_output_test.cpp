@@ -84,6 +84,7 @@ TEST(FrameOutputTest, FpsAndPhaseLockedFrameTimes) {
   EXPECT_NEAR(b.nextFrameTime(), 0.005, 1e-12);
   r.run(b, 1e-4);
   EXPECT_EQ(b.framesWritten(), 5);  // five periods of 20 ms in 0.1 s
+  EXPECT_TRUE(b.finish());           // the last PNG is written by then
   EXPECT_TRUE(fs::exists(fs::path(b.framesDir()) / "frame_00004.png"));
 }
 
