@@ -32,7 +32,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr float kPanelWidth = 380;
+constexpr float kPanelWidth = 380;       // left bar [px]
+constexpr float kStatsWidth = 330;       // right bar [px]
 
 std::vector<std::string> scriptLines(const std::string& script) {
   std::string text = script;
@@ -97,6 +98,7 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
     const std::vector<std::string> script = scriptLines(opt.script);
     size_t next = 0;
     int wait = 0;
+    const double startTime = glfwGetTime();
     while (!glfwWindowShouldClose(window.handle())) {
       glfwPollEvents();
       ImGui_ImplOpenGL3_NewFrame();
@@ -107,7 +109,7 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
       if (wait > 0) --wait;
       int width = 0, height = 0;
       window.framebufferSize(width, height);
-      drawPanels(s, kPanelWidth, float(height));
+      drawPanels(s, kPanelWidth, float(height), kStatsWidth, float(width));
       handleKeys(s);
       handleMouse(s);
 
@@ -128,7 +130,7 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
       const render::DrawList list = render::buildDrawList(s.model, s.state, s.view);
       s.legend = list.legend;
       const int viewX = std::min(width - 1, int(kPanelWidth));
-      renderer.draw(list, s.camera, std::max(1, width - viewX), height, viewX, 0);
+      renderer.draw(list, s.camera, std::max(1, width - viewX - int(kStatsWidth)), height, viewX, 0);
       glViewport(0, 0, width, height);
       ImGui::Render();
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -147,6 +149,9 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
       if (lastFrame) break;
     }
     if (!s.banner.empty()) std::fprintf(stderr, "vibrobed gui: %s\n", s.banner.c_str());
+    const double seconds = glfwGetTime() - startTime;
+    std::fprintf(stderr, "vibrobed gui: %lld frames in %.2f s (%.1f frames/s), %d particles\n", s.frame, seconds,
+                 seconds > 0 ? double(s.frame) / seconds : 0.0, s.state.nParticles);
   }
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include "app/gui_session.h"
 #include "app/scene_files.h"
@@ -62,7 +63,7 @@ void controlsPanel(GuiSession& s) {
   const double w = 2 * M_PI * c.frequency;
   const double gamma = g > 0 ? c.amplitude * w * w / g : 0;
   const double vb = g > 0 ? c.amplitude * w / std::sqrt(g * d) : 0;
-  ImGui::Text("Gamma = A w^2/g = %.2f   V_b = A w/sqrt(g d) = %.2f", gamma, vb);
+  ImGui::Text("Gamma = %.2f   V_b = A w / sqrt(g d) = %.2f", gamma, vb);
   if (ImGui::Checkbox("hold Gamma (f moves A)", &s.holdGamma)) s.heldGamma = gamma;
   if (!s.holdGamma) s.heldGamma = gamma;
 
@@ -145,8 +146,9 @@ void viewPanel(GuiSession& s, const render::LegendRange& particleLegend) {
 
 void statsPanel(GuiSession& s) {
   const ImGuiIO& io = ImGui::GetIO();
-  ImGui::Text("%.1f frames/s   t = %.4f s   sim/wall = %.3g", io.Framerate, s.state.time, s.simPerWall);
-  ImGui::Text("%d particles   max overlap %.2f %% of d", s.state.nParticles, 100 * s.work.maxOverlapRatio);
+  ImGui::Text("%.1f frames/s   t = %.4f s", io.Framerate, s.state.time);
+  ImGui::Text("sim/wall = %.3g (simulated s per wall s)", s.simPerWall);
+  ImGui::Text("%d particles, max overlap %.2f %% of d", s.state.nParticles, 100 * s.work.maxOverlapRatio);
   ImGui::Text("gas mass error: %s", s.model.gas.enabled ? "(see gas stats)" : "n/a (vacuum)");
   const sim::Profile& p = s.work.profile;
   if (p.steps > 0 && ImGui::BeginTable("profile", 2, ImGuiTableFlags_RowBg)) {
@@ -159,7 +161,7 @@ void statsPanel(GuiSession& s) {
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(name);
       ImGui::TableNextColumn();
-      ImGui::Text("%8.2f us/step", 1e6 * seconds / double(p.steps));
+      ImGui::Text("%9.2f us/step", 1e6 * seconds / double(p.steps));
     }
     ImGui::EndTable();
   }
@@ -167,19 +169,22 @@ void statsPanel(GuiSession& s) {
   const auto plot = [](const char* label, const Series& series) {
     char overlay[48];
     std::snprintf(overlay, sizeof overlay, "%.3f", series.values.empty() ? 0.0f : series.values.back());
-    ImGui::PlotLines(label, series.values.data(), int(series.values.size()), 0, overlay, FLT_MAX, FLT_MAX, {0, 50});
+    ImGui::TextUnformatted(label);
+    ImGui::PlotLines((std::string("##") + label).c_str(), series.values.data(), int(series.values.size()), 0, overlay,
+                     FLT_MAX, FLT_MAX, {ImGui::GetContentRegionAvail().x, 60});
   };
-  plot("h_rel [mm]", s.hRel);
-  plot("bed height [mm]", s.bedHeight);
-  plot("gap [mm]", s.gap);
+  plot("h_rel = <h> bronze - <h> glass [mm]", s.hRel);
+  plot("bed height (top 5 %) [mm]", s.bedHeight);
+  plot("gap between bed and plate [mm]", s.gap);
 }
 
 }  // namespace
 
-void drawPanels(GuiSession& s, float width, float height) {
+void drawPanels(GuiSession& s, float width, float height, float statsWidth, float windowWidth) {
+  const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
   ImGui::SetNextWindowPos({0, 0});
   ImGui::SetNextWindowSize({width, height});
-  ImGui::Begin("vibrobed", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::Begin("vibrobed", nullptr, fixed);
   if (!s.banner.empty()) {
     ImGui::PushStyleColor(ImGuiCol_ChildBg, ImVec4(0.55f, 0.1f, 0.1f, 1));
     ImGui::BeginChild("banner", {0, 90}, true);
@@ -191,7 +196,11 @@ void drawPanels(GuiSession& s, float width, float height) {
   if (ImGui::CollapsingHeader("Scene", ImGuiTreeNodeFlags_DefaultOpen)) scenePanel(s);
   if (ImGui::CollapsingHeader("Controls", ImGuiTreeNodeFlags_DefaultOpen)) controlsPanel(s);
   if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) viewPanel(s, s.legend);
-  if (ImGui::CollapsingHeader("Statistics", ImGuiTreeNodeFlags_DefaultOpen)) statsPanel(s);
+  ImGui::End();
+  ImGui::SetNextWindowPos({windowWidth - statsWidth, 0});
+  ImGui::SetNextWindowSize({statsWidth, height});
+  ImGui::Begin("statistics", nullptr, fixed);
+  statsPanel(s);
   ImGui::End();
 }
 

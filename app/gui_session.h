@@ -22,7 +22,7 @@ struct GuiOptions {
   std::string script;              // commands (or a file of them), see runGuiCommand
   int threads = 1;                 // llvmpipe shares the cores: OpenMP barriers spin against it
   int width = 1280, height = 800;
-  double demoTime = 0.5;           // headless fallback: simulated seconds of the demo
+  double demoTime = 0.25;           // headless fallback: simulated seconds of the demo
   std::string demoOut = "out/demo";
 };
 
@@ -92,7 +92,8 @@ struct GuiSession {
 // number of frames to wait before the next command, or throws std::runtime_error on a bad command.
 int runGuiCommand(GuiSession& session, const std::string& command);
 
-// The panels (app/gui_panels.cpp): side bar with scene, controls, view and statistics.
-void drawPanels(GuiSession& session, float width, float height);
+// The panels (app/gui_panels.cpp): a left bar (scene, controls, view) of `width` and a right bar
+// (statistics, plots) of `statsWidth` in a window `windowWidth` wide.
+void drawPanels(GuiSession& session, float width, float height, float statsWidth, float windowWidth);
 
 }  // namespace vibrobed::app
