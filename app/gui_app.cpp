@@ -107,9 +107,11 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
 
       while (wait == 0 && next < script.size()) wait = runGuiCommand(s, script[next++]);
       if (wait > 0) --wait;
-      int width = 0, height = 0;
+      int width = 0, height = 0, windowWidth = 0, windowHeight = 0;
       window.framebufferSize(width, height);
-      drawPanels(s, kPanelWidth, float(height), kStatsWidth, float(width));
+      glfwGetWindowSize(window.handle(), &windowWidth, &windowHeight);
+      const float pixelRatio = windowWidth > 0 ? float(width) / float(windowWidth) : 1.0f;  // HiDPI
+      drawPanels(s, kPanelWidth, float(windowHeight), kStatsWidth, float(windowWidth));
       handleKeys(s);
       handleMouse(s);
 
@@ -129,8 +131,9 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
 
       const render::DrawList list = render::buildDrawList(s.model, s.state, s.view);
       s.legend = list.legend;
-      const int viewX = std::min(width - 1, int(kPanelWidth));
-      renderer.draw(list, s.camera, std::max(1, width - viewX - int(kStatsWidth)), height, viewX, 0);
+      const int viewX = std::min(width - 1, int(kPanelWidth * pixelRatio));
+      const int viewWidth = std::max(1, width - viewX - int(kStatsWidth * pixelRatio));
+      renderer.draw(list, s.camera, viewWidth, height, viewX, 0);
       glViewport(0, 0, width, height);
       ImGui::Render();
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -188,8 +191,9 @@ int runHeadlessDemo(const GuiOptions& opt) {
     code = 3;
   }
   if (!out.finish()) code = code ? code : 1;
-  std::printf("demo: %d frames in %s%s%s\n", out.framesWritten(), out.framesDir().c_str(),
-              frames.movie.empty() ? " (no ffmpeg: no movie)" : ", movie ", frames.movie.c_str());
+  const std::string movie = frames.movie.empty() ? "" : fs::absolute(frames.movie).string();
+  std::printf("demo: %d frames in %s%s%s\n", out.framesWritten(), fs::absolute(out.framesDir()).c_str(),
+              movie.empty() ? " (ffmpeg not installed: no movie)" : ", movie ", movie.c_str());
   return code;
 }
 

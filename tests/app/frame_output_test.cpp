@@ -68,6 +68,13 @@ TEST(FrameOutputTest, NoFramesAskedMeansNoOutput) {
   EXPECT_TRUE(out.finish());
 }
 
+TEST(FrameOutputTest, MovieWithoutFramesIsAnError) {
+  SmallRun r;
+  FrameOptions o;
+  o.movie = "x.mp4";
+  EXPECT_THROW(FrameOutput(o, r.model, 0, tempDir("moviealone")), std::runtime_error);
+}
+
 TEST(FrameOutputTest, FpsAndPhaseLockedFrameTimes) {
   SmallRun r;
   FrameOptions fps;
