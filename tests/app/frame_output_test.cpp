@@ -2,6 +2,7 @@
 #include "app/frame_output.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -44,7 +45,7 @@ struct SmallRun {
 };
 
 std::string tempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("vibrobed_frame_test_" + name);
+  const fs::path dir = fs::temp_directory_path() / ("vibrobed_frame_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();

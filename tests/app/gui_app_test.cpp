@@ -1,6 +1,7 @@
 // Tests app/gui_app.cpp end to end: the GUI under Xvfb with a script (slider, step, screenshot),
 // and the headless demo it falls back to without a display.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <stb/stb_image.h>
 
@@ -40,7 +41,7 @@ end = 1.0
 )toml";
 
 fs::path writeScene(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("vibrobed_gui_test_" + name);
+  const fs::path dir = fs::temp_directory_path() / ("vibrobed_gui_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "scene.toml") << kScene;

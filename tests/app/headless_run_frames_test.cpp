@@ -1,6 +1,7 @@
 // Tests the frame options of `vibrobed run` (app/headless_run.cpp + app/frame_output.cpp): a
 // 60-frame movie of the default scene, checked with ffprobe, and a clear error without ffmpeg.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -24,7 +25,7 @@ std::string shell(const std::string& command) {
 }
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("vibrobed_run_frames_" + name);
+  const fs::path dir = fs::temp_directory_path() / ("vibrobed_run_frames_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
