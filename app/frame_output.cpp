@@ -1,6 +1,7 @@
 // Headless PNG frames and movies of a run (OSMesa + the one renderer, ffmpeg for .mp4).
 #include "app/frame_output.h"
 
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -75,6 +76,7 @@ FrameOutput::FrameOutput(const FrameOptions& options, const sim::Model& model, d
   next_ = frameTime(index_);
   framesDir_ = (fs::path(outputDir) / "frames").string();
   fs::create_directories(framesDir_);
+  gl_ = std::make_unique<Gl>(options_.width, options_.height);  // fail before the run, not in it
   if (!options_.movie.empty() && !haveFfmpeg())
     std::fprintf(stderr, "vibrobed: warning: --movie %s: ffmpeg is not installed; only PNG frames will be written\n",
                  options_.movie.c_str());
@@ -93,7 +95,7 @@ bool FrameOutput::done() const {
 }
 
 void FrameOutput::capture(const sim::Model& model, const sim::State& state) {
-  if (!gl_) gl_ = std::make_unique<Gl>(options_.width, options_.height);
+  assert(gl_ && "capture() needs frames requested (check wantsFrameAt first)");
   gl_->context.makeCurrent();
   gl_->renderer.draw(render::buildDrawList(model, state, view_), camera_, options_.width, options_.height);
   char name[32];

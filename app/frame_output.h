@@ -30,8 +30,8 @@ struct FrameOptions {
 // Adds the frame options to a command (vibrobed run, the GUI's headless fallback).
 void addFrameOptions(CLI::App& command, FrameOptions& options);
 
-// Writes <outputDir>/frames/frame_00000.png ...; creates no GL context until the first capture,
-// so a run without frames pays nothing. Frame times are fixed up front from the Model.
+// Writes <outputDir>/frames/frame_00000.png ...; creates its OSMesa context only when frames are
+// asked for, so a run without frames pays nothing. Frame times are fixed up front from the Model.
 class FrameOutput {
  public:
   // startTime: the state time the run starts at; frames fall in [startTime, model.endTime].
