@@ -95,6 +95,7 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
   int exitCode = 0;
   {
     render::Renderer renderer;
+    renderer.style.legendBar = false;  // the View panel draws the legend with its numbers
     const std::vector<std::string> script = scriptLines(opt.script);
     size_t next = 0;
     int wait = 0;
