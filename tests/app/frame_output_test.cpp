@@ -9,11 +9,25 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace vibrobed::app {
 namespace {
 
 namespace fs = std::filesystem;
+
+// folders made by this test process, removed at exit when every test passed (kept for diagnosis otherwise)
+struct TempFolders {
+  std::vector<fs::path> paths;
+  ~TempFolders() {
+    if (::testing::UnitTest::GetInstance()->Passed())
+      for (const fs::path& p : paths) fs::remove_all(p);
+  }
+};
+TempFolders& tempFolders() {
+  static TempFolders folders;
+  return folders;
+}
 
 struct SmallRun {
   sim::Model model;
@@ -48,6 +62,7 @@ std::string tempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("vibrobed_frame_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  tempFolders().paths.push_back(dir);
   return dir.string();
 }
 

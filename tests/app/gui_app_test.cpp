@@ -10,10 +10,24 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
 namespace fs = std::filesystem;
+
+// folders made by this test process, removed at exit when every test passed (kept for diagnosis otherwise)
+struct TempFolders {
+  std::vector<fs::path> paths;
+  ~TempFolders() {
+    if (::testing::UnitTest::GetInstance()->Passed())
+      for (const fs::path& p : paths) fs::remove_all(p);
+  }
+};
+TempFolders& tempFolders() {
+  static TempFolders folders;
+  return folders;
+}
 
 // 400 particles in a thin box; bronze is pure red so the screenshot check cannot mistake the UI for it
 constexpr const char* kScene = R"toml(
@@ -44,6 +58,7 @@ fs::path writeScene(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("vibrobed_gui_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  tempFolders().paths.push_back(dir);
   std::ofstream(dir / "scene.toml") << kScene;
   return dir;
 }

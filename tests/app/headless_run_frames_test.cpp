@@ -11,10 +11,24 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
 namespace fs = std::filesystem;
+
+// folders made by this test process, removed at exit when every test passed (kept for diagnosis otherwise)
+struct TempFolders {
+  std::vector<fs::path> paths;
+  ~TempFolders() {
+    if (::testing::UnitTest::GetInstance()->Passed())
+      for (const fs::path& p : paths) fs::remove_all(p);
+  }
+};
+TempFolders& tempFolders() {
+  static TempFolders folders;
+  return folders;
+}
 
 std::string shell(const std::string& command) {
   std::array<char, 256> buffer{};
@@ -28,6 +42,7 @@ fs::path freshDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("vibrobed_run_frames_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  tempFolders().paths.push_back(dir);
   return dir;
 }
 
