@@ -44,7 +44,6 @@ double cpuSeconds() {  // all threads of the process (llvmpipe's too)
 }
 
 void benchmark(int width, int height, CameraMode mode) {
-  const bool read = true;
   sim::Model model;
   sim::State state;
   thirtyThousand(model, state);
