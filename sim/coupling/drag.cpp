@@ -79,10 +79,13 @@ void buildCellCoupling(const GasModel& gas, const GasGrid& g, const GasState& s,
           t.solvedLo[d] = faceSolved(faceKind(gas, d, ijk[d]));
           t.solvedHi[d] = faceSolved(faceKind(gas, d, hi[d]));
           t.velocity[d] = 0.5 * (t.lo[d] * s.velocity[d][t.faceLo[d]] + t.hi[d] * s.velocity[d][faceHi]);
-          // on a fixed-velocity face: the gradient its momentum balance at rest implies,
-          // dp/dx = -(beta u - betaVelocity) / eps + rho (g - a) (gas weight and drag reaction)
+          // on a fixed-velocity face: the gradient the momentum balance at rest of the half cell
+          // between the face and the cell centre implies (gas weight and drag reaction). beta_f is
+          // per cell volume V, the half cell has V/2, so the reaction density there is twice it:
+          // dp/dx = -2 (beta u - betaVelocity) / eps + rho (g - a). This makes the mixture balance
+          // exact next to a distributor or wall (see bottomPressure).
           auto fixedGradient = [&](int f) {
-            return -(s.beta[d][f] * s.velocity[d][f] - s.betaVelocity[d][f]) / t.eps + t.rho * body[d];
+            return -2 * (s.beta[d][f] * s.velocity[d][f] - s.betaVelocity[d][f]) / t.eps + t.rho * body[d];
           };
           double grad = 0;
           if (!(d == 1 && gas.twoDimensional())) {

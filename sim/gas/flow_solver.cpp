@@ -359,9 +359,11 @@ double bottomPressure(const Model& model, const State& state) {
         sum += 0.5 * (s.pressure[c] + s.boundaryPressure[2][f]);
         continue;
       }
-      // half-cell momentum balance below the lowest centre: gas weight and the drag reaction
+      // half-cell momentum balance below the lowest centre: gas weight and the drag reaction.
+      // beta_f holds the half of the cell's particles given to this face, per cell volume V; the
+      // half cell has V/2, so its reaction density is 2 (beta u - betaVelocity) [N/m^3]
       const double eps = std::max(s.voidFraction[c], gas.minVoidFraction);
-      const double reaction = s.beta[2][f] * s.velocity[2][f] - s.betaVelocity[2][f];  // [N/m^3]
+      const double reaction = 2 * (s.beta[2][f] * s.velocity[2][f] - s.betaVelocity[2][f]);
       sum += s.pressure[c] + 0.5 * g.h[2] * (reaction / eps - s.density[c] * gz);
     }
   return sum / (g.n[0] * g.n[1]);

@@ -330,16 +330,21 @@ CaseResult verifyTerminalVelocity(const std::string& name, double density, doubl
   return r;
 }
 
-CaseResult verifyHeldSuspension(double diameter, double seconds) {
-  // 1 x 1 x 40 cells of 4 d; a simple cubic bed 24 cells high, positions held, velocities free:
-  // at steady state every particle's drag + pressure force carries its weight, so the pressure
-  // drop over the bed is the bed weight per area (the momentum balance of P3 without contacts)
+CaseResult verifyHeldSuspension(const std::string& name, double diameter, double seconds, double bedBottomCells) {
+  // 1 x 1 x 40 cells of 4 d; a simple cubic bed 24 cells high starting bedBottomCells above the
+  // distributor, positions held, velocities free: at steady state every particle's drag + pressure
+  // force carries its weight, so the pressure drop from the distributor (bottomPressure) to a layer
+  // above the bed is the bed weight per area plus the gas column plus the net momentum flux
+  // rho U^2 (1 - 1/eps_0) (gas enters the lowest cell at U / eps_0, leaves at U). The momentum
+  // balance of P3 without contacts; with the bed on the distributor it checks the half cell
+  // between the inflow face and the lowest cell centres (bottomPressure, the fixed-face gradient).
   const double d = diameter, h = 4 * d, R = 0.5 * d, rhoS = 2525;
   const double mass = rhoS * M_PI / 6 * d * d * d, U = 0.18 * std::pow(d / 0.25e-3, 2);
   auto lattice = [&](State& s) {
     for (int k = 0; k < 96; ++k)
       for (int b = 0; b < 4; ++b)
-        for (int a = 0; a < 4; ++a) addParticle(s, {(a + 0.5) * d, (b + 0.5) * d, 8 * h + (k + 0.5) * d}, R, 1 / mass);
+        for (int a = 0; a < 4; ++a)
+          addParticle(s, {(a + 0.5) * d, (b + 0.5) * d, bedBottomCells * h + (k + 0.5) * d}, R, 1 / mass);
   };
   auto c = makeCase("pressure = 101325\ntemperature = 293.15\ncells = [1, 1, 40]\ntime_step = 2.5e-5\n"
                     "boundary.bottom = \"inflow\"\nboundary.bottom_velocity = " + fmt("%.17g", U) +
@@ -359,22 +364,26 @@ CaseResult verifyHeldSuspension(double diameter, double seconds) {
     computeVoidFraction(c->model, s, c->work);
     solveGas(c->model, s, c->work);
   }
-  // from the centre of cell 6 (below the bed) to the centre of cell 33 (above it)
-  const int kb = 6, ka = 33;
-  const double rhoG = s.gas.density[20], A = h * h, span = (ka - kb) * h;
-  const double dp = s.gas.pressure[kb] - s.gas.pressure[ka];
+  // from the distributor to the centre of cell 38 (above the bed)
+  const int ka = 38;
+  const double rhoG = s.gas.density[ka], A = h * h, zA = (ka + 0.5) * h, eps0 = s.gas.voidFraction[0];
+  const double dp = bottomPressure(c->model, s) - s.gas.pressure[ka];
   const double solidVolume = s.nParticles * M_PI / 6 * d * d * d;
-  const double target = (s.nParticles * mass * 9.81 + rhoG * 9.81 * (A * span - solidVolume)) / A;
+  const double target = (s.nParticles * mass * 9.81 + rhoG * 9.81 * (A * zA - solidVolume)) / A +
+                        rhoG * U * U * (1 - 1 / eps0);
   double vMean = 0;
   for (const Vec3& v : s.velocity) vMean += v.z / s.nParticles;
   CaseResult r;
-  r.name = "P3-held";
+  r.name = name;
   const double err = std::fabs(dp - target) / target;
-  r.pass = err <= 0.01;
+  // the balance is exact at steady state (1.5e-6 after 1 s); 1e-3 leaves room for a short run's
+  // transient and is 4-7 times below the error a wrong half-cell balance at the distributor gives
+  r.pass = err <= 1e-3;
   r.measured = fmt("%.3f Pa", dp);
-  r.target = fmt("%.3f Pa", target) + " +-1% (bed weight per area + gas in the span)";
-  r.details.push_back(fmt("d = %g m", d) + fmt(", inflow %.3f m/s", U) + fmt(", %g s, ", seconds) +
-                      fmt("rel error %.3e, ", err) + fmt("mean particle v_z %.4f m/s (positions held)", vMean));
+  r.target = fmt("%.3f Pa", target) + " +-0.1% (bed weight per area + gas column + momentum flux)";
+  r.details.push_back(fmt("d = %g m", d) + fmt(", inflow %.3f m/s", U) + fmt(", bed from %g cells", bedBottomCells) +
+                      fmt(" (eps_0 = %.3f)", eps0) + fmt(", %g s, ", seconds) + fmt("rel error %.3e, ", err) +
+                      fmt("mean particle v_z %.4f m/s (positions held)", vMean));
   r.details.push_back("not the fluidized-bed P3: that needs contacts (step()); this checks the coupled momentum balance");
   r.csvHeader = "dp_Pa,target_Pa,relative_error";
   r.csvRows.push_back(fmt("%.6f", dp) + "," + fmt("%.6f", target) + "," + fmt("%.3e", err));
@@ -518,7 +527,9 @@ std::vector<CaseResult> runVerifyCase(const std::string& name) {
     out.push_back(verifyTerminalVelocity("P2-glass-1mm", 2525, 1e-3, 6.0));
   } else if (name == "P3") {
     out.push_back(verifyFluidizedBed(1000, 0.98, 1.0, 0.5, 0.1));
-    out.push_back(verifyHeldSuspension(0.5e-3, 1.0));
+    out.push_back(verifyHeldSuspension("P3-held", 0.5e-3, 1.0, 8));
+    out.push_back(verifyHeldSuspension("P3-held-on-floor", 0.5e-3, 1.0, 0));
+    out.push_back(verifyHeldSuspension("P3-held-half-cell", 0.5e-3, 1.0, 0.5));
   } else if (name == "P4") {
     out.push_back(verifyClosures());
   }

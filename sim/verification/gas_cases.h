@@ -30,8 +30,9 @@ CaseResult verifyTerminalVelocity(const std::string& name, double density, doubl
 // P3: a bed of `count` glass spheres d = 1 mm fluidized by `inflow` (compileScene + step());
 // time-averaged pressure drop over the last `average` s of `seconds`.
 CaseResult verifyFluidizedBed(int count, double inflow, double seconds, double average, double friction);
-// P3 without contacts: a bed with held positions in an upward flow; pressure drop = weight / area
-CaseResult verifyHeldSuspension(double diameter, double seconds);
+// P3 without contacts: a bed with held positions in an upward flow, its bottom `bedBottomCells`
+// cells above the distributor (0: resting on it); pressure drop = weight / area + gas terms
+CaseResult verifyHeldSuspension(const std::string& name, double diameter, double seconds, double bedBottomCells);
 CaseResult verifyClosures();                          // P4
 
 // every case by name at the thesis sizes ("all" runs them in this order)

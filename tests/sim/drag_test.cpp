@@ -155,7 +155,18 @@ TEST(Drag, StiffCouplingStaysStable) {
 }
 
 TEST(Drag, HeldSuspensionCarriesTheBedWeight) {
-  const CaseResult r = verifyHeldSuspension(0.25e-3, 0.15);
+  const CaseResult r = verifyHeldSuspension("P3-held", 0.25e-3, 0.4, 8);
   report(r);
   EXPECT_TRUE(r.pass);
+}
+
+// the bed on the distributor, and half a cell above it: the drag the lowest cells give to the
+// inflow face is balanced in the half cell below their centres (bottomPressure and the particles'
+// pressure gradient there); a half-counted reaction made these 0.7 % and 0.4 % low
+TEST(Drag, HeldSuspensionOnTheDistributorCarriesTheBedWeight) {
+  for (double bottom : {0.0, 0.5}) {
+    const CaseResult r = verifyHeldSuspension("P3-held-" + std::to_string(bottom), 0.25e-3, 0.4, bottom);
+    report(r);
+    EXPECT_TRUE(r.pass);
+  }
 }
