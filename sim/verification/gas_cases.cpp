@@ -390,11 +390,20 @@ CaseResult verifyHeldSuspension(const std::string& name, double diameter, double
   return r;
 }
 
-CaseResult verifyFluidizedBed(int count, double inflow, double seconds, double average, double friction) {
+// P3 set-up. The bed must be deep compared with the lowest gas cells: the distributor takes a
+// load of about 1.8 Pa per mm of cell height from the particles landing on it (measured: 6.2,
+// 4.5, 2.6 Pa for 3, 2, 1 mm cells with 1,000 particles, the same at twice the width), which is
+// 2.6 % of a 12-layer bed on 2 mm cells but under 1 % of a 24-layer bed on 1.5 mm cells; and
+// the slugging of this narrow bed (pressure drop swinging by +-20 % over ~0.3 s) needs seconds
+// of averaging after a start-up of ~1 s (docs/verification.md).
+const FluidizedBedCase kFluidizedBed{"P3", 2000, 0.98, 2.5, 1.5, 0.1, 60e-3, 40};
+const FluidizedBedCase kFluidizedBedLong{"P3-deep", 4000, 0.98, 6.0, 5.0, 0.1, 100e-3, 66};
+
+CaseResult verifyFluidizedBed(const FluidizedBedCase& bed) {
   // glass d = 1 mm (thesis ch. 5 parameters), pseudo-2D box, gas distributor at the bottom
   char scene[1024];
   std::snprintf(scene, sizeof scene, R"([box]
-size = [15e-3, 5e-3, 60e-3]
+size = [15e-3, 5e-3, %.17g]
 [[species]]
 name = "glass"
 density = 2525
@@ -409,12 +418,12 @@ wall_friction = %.17g
 [packing]
 settle_time = 0.05
 [gas]
-cells = [5, 1, 30]
+cells = [5, 1, %d]
 time_step = 2.5e-5
 boundary.bottom = "inflow"
 boundary.bottom_velocity = %.17g
 boundary.top = "pressure"
-)", count, friction, friction, inflow);
+)", bed.boxHeight, bed.count, bed.friction, bed.friction, bed.cellsZ, bed.inflow);
   Compiled c = compileScene(parseScene(scene, "P3.toml"));
   Workspace work;
   prepareWorkspace(c.model, c.state, work, 1);
@@ -426,17 +435,26 @@ boundary.top = "pressure"
     weight += 9.81 / s.invMass[p];
     solidVolume += 4.0 / 3.0 * M_PI * std::pow(s.radius[p], 3);
   }
+  auto momentumZ = [&] {
+    double m = 0;
+    for (int p = 0; p < s.nParticles; ++p)
+      if (s.invMass[p] > 0) m += s.velocity[p].z / s.invMass[p];
+    return m;
+  };
   const int ka = g.n[2] - 2;  // a layer well above the bed
-  double sumDp = 0, sumTarget = 0, bedTop = 0, sumFloor = 0;
+  double sumDp = 0, sumTarget = 0, bedTop = 0, sumFloor = 0, sumWalls = 0, sumEps0 = 0, momentum0 = 0;
   long long samples = 0;
   CaseResult r;
-  r.name = "P3";
+  r.name = bed.name;
   r.csvHeader = "time_s,bed_pressure_drop_Pa,target_Pa";
-  while (s.time < seconds) {
+  const double start = bed.seconds - bed.average;
+  while (s.time < bed.seconds) {
     step(c.model, s, work);
-    if (s.time < seconds - average) continue;
+    if (s.time < start) continue;  // the start-up (bed lifting off, first slugs) is not averaged
+    if (samples == 0) momentum0 = momentumZ();
     // p at the distributor (bottomPressure) minus p at layer ka (row means); the momentum
     // balance of gas + particles between them: weights per area and the gas momentum flux
+    // rho U^2 (1 - 1/eps_0) (the gas enters the lowest cells at U / eps_0 and leaves at U)
     double pa = 0, eps0 = 0;
     for (int i = 0; i < g.n[0]; ++i) {
       pa += s.gas.pressure[g.cell(i, 0, ka)] / g.n[0];
@@ -444,25 +462,44 @@ boundary.top = "pressure"
     }
     const double zA = (ka + 0.5) * g.h[2], rhoG = s.gas.density[g.cell(0, 0, ka)];
     const double dp = bottomPressure(c.model, s) - pa;
-    const double target = (weight + rhoG * 9.81 * (A * zA - solidVolume)) / A + rhoG * inflow * inflow * (1 - 1 / eps0);
+    const double target =
+        (weight + rhoG * 9.81 * (A * zA - solidVolume)) / A + rhoG * bed.inflow * bed.inflow * (1 - 1 / eps0);
     sumDp += dp;
     sumTarget += target;
+    sumEps0 += eps0;
     for (size_t q = 0; q < c.model.planes.size() && q < work.planeForce.size(); ++q)
-      if (c.model.planes[q].name == "z-") sumFloor += -work.planeForce[q].z / A;
+      (c.model.planes[q].name == "z-" ? sumFloor : sumWalls) += -work.planeForce[q].z / A;
     ++samples;
     if (samples % 40 == 0) r.csvRows.push_back(fmt("%.5f", s.time) + "," + fmt("%.4f", dp) + "," + fmt("%.4f", target));
     double top = 0;
     for (const Vec3& x : s.position) top = std::max(top, x.z);
     bedTop = std::max(bedTop, top);
   }
-  const double dp = sumDp / samples, target = sumTarget / samples, err = std::fabs(dp - target) / target;
+  const double n = double(samples), dp = sumDp / n, target = sumTarget / n, err = std::fabs(dp - target) / target;
+  const double floor = sumFloor / n, walls = sumWalls / n, inertia = (momentumZ() - momentum0) / (bed.average * A);
   r.pass = err <= 0.01 && bedTop < (ka - 1) * g.h[2];
   r.measured = fmt("%.2f Pa", dp);
-  r.target = fmt("%.2f Pa", target) + " +-1% (bed weight per area minus buoyancy, plus the gas column)";
-  r.details.push_back(std::to_string(s.nParticles) + fmt(" glass d = 1 mm, inflow %.3f m/s", inflow) +
-                      fmt(", averaged over the last %g s", average) + fmt(" of %g s", seconds) + fmt(", rel error %.3e", err));
-  r.details.push_back(fmt("mean force of the particles on the floor %.2f Pa", sumFloor / samples) +
-                      fmt(" (pressure drop + floor %.2f Pa)", dp + sumFloor / samples));
+  r.target = fmt("%.2f Pa", target) + " +-1% (bed weight per area minus buoyancy, plus the gas column and momentum flux)";
+  r.details.push_back(std::to_string(s.nParticles) + fmt(" glass d = 1 mm, inflow %.3f m/s", bed.inflow) +
+                      fmt(", 5 x 1 x %g cells", bed.cellsZ) + fmt(" (%.1f mm high)", 1e3 * g.h[2]) +
+                      fmt(", averaged over the last %g s", bed.average) + fmt(" of %g s", bed.seconds) +
+                      fmt(" (%lld samples)", samples) + fmt(", rel error %.3e", err));
+  // u_mf of eq. 2.12 at the settled bed's void fraction (0.43 in this box, from a run without inflow)
+  auto umf = [&](double eps) {
+    const double R = 0.5e-3, mu = c.model.gas.viscosity, rho = s.gas.density[g.cell(0, 0, ka)];
+    const double need = eps * (2525 - rho) * 4.0 / 3.0 * M_PI * R * R * R * 9.81;  // drag share of the weight
+    double lo = 0, hi = 10;
+    for (int it = 0; it < 100; ++it) {
+      const double u = 0.5 * (lo + hi), Re = 2 * R * rho * u / mu;
+      (6 * M_PI * mu * R * dragFactor(c.model.gas.closure, Re, eps) * u / eps > need ? hi : lo) = u;
+    }
+    return 0.5 * (lo + hi);
+  };
+  r.details.push_back(fmt("u_mf (eq. 2.12) %.3f m/s at eps = 0.43", umf(0.43)) + fmt(", %.3f at 0.45", umf(0.45)) +
+                      fmt("; mean eps of the lowest cells %.3f", sumEps0 / n));
+  r.details.push_back(fmt("support of the bed [Pa]: gas %.2f", dp) + fmt(" + distributor contacts %.2f", floor) +
+                      fmt(" + side walls %.2f", walls) + fmt(" + particle momentum change %.2f", inertia) +
+                      fmt(" = %.2f", dp + floor + walls + inertia) + fmt(" (target %.2f)", target));
   r.details.push_back(fmt("highest particle %.2f mm", 1e3 * bedTop) + fmt(" (pressure layer at %.1f mm)", 1e3 * (ka + 0.5) * g.h[2]));
   const GasStats st = gasStats(c.model, s, work);
   r.details.push_back(fmt("gas mass change %.2e", st.relativeMassChange) + " (inflow/outflow: not conserved)" +
@@ -526,7 +563,8 @@ std::vector<CaseResult> runVerifyCase(const std::string& name) {
     out.push_back(verifyTerminalVelocity("P2-bronze-110um", 8900, 110e-6, 3.0));
     out.push_back(verifyTerminalVelocity("P2-glass-1mm", 2525, 1e-3, 6.0));
   } else if (name == "P3") {
-    out.push_back(verifyFluidizedBed(1000, 0.98, 1.0, 0.5, 0.1));
+    out.push_back(verifyFluidizedBed(kFluidizedBed));
+    out.push_back(verifyFluidizedBed(kFluidizedBedLong));
     out.push_back(verifyHeldSuspension("P3-held", 0.5e-3, 1.0, 8));
     out.push_back(verifyHeldSuspension("P3-held-on-floor", 0.5e-3, 1.0, 0));
     out.push_back(verifyHeldSuspension("P3-held-half-cell", 0.5e-3, 1.0, 0.5));

@@ -27,9 +27,22 @@ CaseResult verifyMassConservation(double seconds);    // G4
 CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells);
 // P2: single sphere settling in still air (position held, velocity integrated).
 CaseResult verifyTerminalVelocity(const std::string& name, double density, double diameter, double seconds);
-// P3: a bed of `count` glass spheres d = 1 mm fluidized by `inflow` (compileScene + step());
-// time-averaged pressure drop over the last `average` s of `seconds`.
-CaseResult verifyFluidizedBed(int count, double inflow, double seconds, double average, double friction);
+// P3: a bed of glass spheres d = 1 mm in a 15 x 5 mm box (5 x 1 x cellsZ cells) fluidized by
+// `inflow` (compileScene + step()); time-averaged pressure drop from the distributor to a layer
+// above the bed over the last `average` s of `seconds` (the start-up before is not averaged).
+struct FluidizedBedCase {
+  std::string name;
+  int count = 0;            // particles [-]
+  double inflow = 0.98;     // superficial velocity [m/s] (thesis ch. 5: 1.5 u_mf)
+  double seconds = 0;       // simulated [s]
+  double average = 0;       // averaging window at the end [s]
+  double friction = 0.1;    // particle-particle and particle-wall [-]
+  double boxHeight = 0;     // [m]
+  int cellsZ = 0;           // gas cells along z [-]
+};
+CaseResult verifyFluidizedBed(const FluidizedBedCase& bed);
+extern const FluidizedBedCase kFluidizedBed;      // `vibrobed verify P3` and the default suite
+extern const FluidizedBedCase kFluidizedBedLong;  // a deeper bed, longer average (FluidizedBedLong)
 // P3 without contacts: a bed with held positions in an upward flow, its bottom `bedBottomCells`
 // cells above the distributor (0: resting on it); pressure drop = weight / area + gas terms
 CaseResult verifyHeldSuspension(const std::string& name, double diameter, double seconds, double bedBottomCells);

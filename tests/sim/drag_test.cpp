@@ -154,6 +154,21 @@ TEST(Drag, StiffCouplingStaysStable) {
   EXPECT_LT(maxU, 1e-3);
 }
 
+// VALIDATION.md P3 through compileScene + step(): 2,000 glass spheres d = 1 mm at 0.98 m/s;
+// the time-averaged pressure drop from the distributor to above the bed is the bed weight per
+// area (minus buoyancy, plus the gas column and momentum flux) within 1 % (about 60 s on one core)
+TEST(Drag, FluidizedBedPressureDropCarriesTheBedWeight) {
+  const CaseResult r = verifyFluidizedBed(kFluidizedBed);
+  report(r);
+  EXPECT_TRUE(r.pass);
+}
+
+TEST(DragLong, FluidizedBedDeep) {
+  const CaseResult r = verifyFluidizedBed(kFluidizedBedLong);
+  report(r);
+  EXPECT_TRUE(r.pass);
+}
+
 TEST(Drag, HeldSuspensionCarriesTheBedWeight) {
   const CaseResult r = verifyHeldSuspension("P3-held", 0.25e-3, 0.4, 8);
   report(r);
