@@ -56,9 +56,11 @@ int runHeadless(const RunOptions& opt) {
   int exitCode = 0;
   const double eps = 0.5 * model.particleTimeStep;
   FrameOutput frames(opt.frames, model, std::max(0.0, state.time), out);  // no GL unless frames are asked for
+  PivOutput piv(opt.piv, model, std::max(0.0, state.time), out);  // no GL unless --piv
   try {
     while (state.time < model.endTime - eps) {
       if (frames.wantsFrameAt(state.time)) frames.capture(model, state);
+      if (piv.wantsCaptureAt(state.time)) piv.capture(model, state);
       if (state.time >= nextOutput - eps) {
         sim::checkState(model, state, work);  // nothing unchecked reaches a file
         stats.writeRow(model, state, work);
@@ -73,6 +75,8 @@ int runHeadless(const RunOptions& opt) {
     sim::checkState(model, state, work);
     stats.writeRow(model, state, work);
     if (frames.wantsFrameAt(state.time)) frames.capture(model, state);
+    if (piv.wantsCaptureAt(state.time)) piv.capture(model, state);
+    piv.finish(model);
   } catch (const sim::Instability& e) {
     status = "unstable";
     diagnosis = e.what();
@@ -126,6 +130,7 @@ void registerRunCommand(CLI::App& root, int& exitCode) {
   cmd->add_option("--threads", opt->threads, "OpenMP threads")->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
   addFrameOptions(*cmd, opt->frames);
+  addPivRunOptions(*cmd, opt->piv);
   cmd->callback([opt, &exitCode]() { exitCode = runHeadless(*opt); });
 }
 

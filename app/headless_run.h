@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "app/frame_output.h"
+#include "app/piv_output.h"
 
 namespace vibrobed::app {
 
@@ -15,6 +16,7 @@ struct RunOptions {
   int threads = 2;                   // --threads
   bool quiet = false;                // no progress line
   FrameOptions frames;               // --frames/--fps/--size/--movie/--phase-locked (app/frame_output.h)
+  PivRunOptions piv;                 // --piv, --piv-cycles, ... (app/piv_output.h)
 };
 
 // Returns the process exit code: 0 done, 3 unstable (files complete, diagnosis printed).

@@ -30,7 +30,8 @@ double quantityOf(ColorMode mode, const sim::State& s, int i) {
     case ColorMode::Speed: return norm(s.velocity[i]);
     case ColorMode::VerticalVelocity: return s.velocity[i].z;
     case ColorMode::Height: return s.position[i].z;
-    case ColorMode::Species: break;
+    case ColorMode::Species:
+    case ColorMode::Tracers: break;
   }
   return 0;
 }
@@ -40,7 +41,8 @@ const char* labelOf(ColorMode mode) {
     case ColorMode::Speed: return "speed (box frame) [m/s]";
     case ColorMode::VerticalVelocity: return "v_z (box frame) [m/s]";
     case ColorMode::Height: return "height above plate [m]";
-    case ColorMode::Species: break;
+    case ColorMode::Species:
+    case ColorMode::Tracers: break;
   }
   return "species";
 }
@@ -190,12 +192,29 @@ void addArrows(const GasGrid& g, const ViewOptions& view, double boxZ, DrawList&
   }
 }
 
+// the species colour scaled to a grey level (Rec. 601 luma), so the grey camera sees light or dark glass
+Rgb tracerColor(const Rgb& species, bool dark) {
+  const float luma = 0.299f * species[0] + 0.587f * species[1] + 0.114f * species[2];
+  const float target = dark ? 0.12f : 0.8f;
+  Rgb c;
+  for (int k = 0; k < 3; ++k) c[k] = luma > 0 ? std::min(1.0f, species[k] * target / luma) : target;
+  return c;
+}
+
 }  // namespace
+
+bool isDarkTracer(int id, float darkFraction) {
+  unsigned long long z = static_cast<unsigned long long>(id) + 0x9E3779B97F4A7C15ull;  // splitmix64
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return double(z >> 11) * 0x1.0p-53 < darkFraction;
+}
 
 DrawList buildDrawList(const sim::Model& model, const sim::State& state, const ViewOptions& view,
                        const GasGrid* gas) {
   DrawList out;
-  const double boxZ = sim::boxMotionAt(model.vibration, state.time).z;
+  const double boxZ = view.boxFrame ? 0.0 : sim::boxMotionAt(model.vibration, state.time).z;
   out.boxZ = boxZ;
   const Vec3 L = model.box.size;
   out.boundsLo = {0.f, 0.f, float(-kPlateThicknessFraction * L.z)};
@@ -208,7 +227,7 @@ DrawList buildDrawList(const sim::Model& model, const sim::State& state, const V
   for (int i = 0; i < n; ++i)
     if (!view.clip || dot(view.clipNormal, state.position[i]) >= view.clipOffset) kept.push_back(i);
   LegendRange& legend = out.legend;
-  if (view.color != ColorMode::Species) {
+  if (view.color != ColorMode::Species && view.color != ColorMode::Tracers) {
     legend.visible = true;
     legend.label = labelOf(view.color);
     legend.map = view.color == ColorMode::VerticalVelocity ? Colormap::CoolWarm : Colormap::Viridis;
@@ -240,7 +259,10 @@ DrawList buildDrawList(const sim::Model& model, const sim::State& state, const V
     out.radius.push_back(float(state.radius[i]));
     Rgb c;
     const int s = state.species[i];
-    if (view.color == ColorMode::Species)
+    if (view.color == ColorMode::Tracers) {
+      const int k = s >= 0 && s < int(model.species.size()) ? s : 0;
+      c = tracerColor(model.species[k].color, isDarkTracer(state.id[i], view.darkFraction[k]));
+    } else if (view.color == ColorMode::Species)
       c = s >= 0 && s < int(model.species.size()) ? model.species[s].color : kGluedColor;
     else if (state.invMass[i] == 0)
       c = kGluedColor;

@@ -10,7 +10,8 @@
 
 namespace vibrobed::render {
 
-enum class ColorMode { Species, Speed, VerticalVelocity, Height };
+// Tracers: PIV camera shading (thesis ch. 3): light glass with a fraction of dark beads per species.
+enum class ColorMode { Species, Speed, VerticalVelocity, Height, Tracers };
 enum class FieldQuantity { None, VoidFraction, Pressure, GasSpeed };
 
 // A read-only view of gas fields on a regular cell-centred grid in the box frame (the gas
@@ -40,7 +41,14 @@ struct ViewOptions {
   FieldQuantity field = FieldQuantity::None;
   int fieldSlice = -1;              // y index of the field slice, -1 = average over y
   float fieldOpacity = 0.85f;
+  bool boxFrame = false;            // a camera fixed to the box: the box motion z is not added
+  std::array<float, sim::kMaxSpecies> darkFraction{0.25f, 0.25f, 0.25f, 0.25f,
+                                                   0.25f, 0.25f, 0.25f, 0.25f};  // Tracers, by id
 };
+
+// True when the particle with this persistent id is a dark tracer bead at the given fraction
+// (a hash of the id, so the choice survives re-sorts and is the same in every frame).
+bool isDarkTracer(int id, float darkFraction);
 
 // A colormapped 2-D image of a field on a vertical (x, z) rectangle in the lab frame.
 struct FieldImage {

@@ -1,0 +1,229 @@
+// Particle-average fields on the PIV window grid (thesis eqs. 3.4-3.5, §5.4 flux ε_s·v).
+#include "sim/analysis/particle_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+namespace vibrobed::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void commit(std::ofstream& out, const std::string& path) {
+  out.close();
+  if (!out || std::rename((path + ".tmp").c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot write '" + path + "'");
+}
+
+VelocityGrid emptyGrid(const PivField& grid, const PixelMapping& mapping) {
+  VelocityGrid g;
+  g.nx = grid.nx;
+  g.ny = grid.ny;
+  const size_t n = grid.size();
+  for (auto* v : {&g.px, &g.py, &g.x, &g.z, &g.vx, &g.vz, &g.weight}) v->assign(n, 0.0);
+  g.valid.assign(n, 0);
+  for (int j = 0; j < grid.ny; ++j)
+    for (int i = 0; i < grid.nx; ++i) {
+      const int k = grid.index(i, j);
+      g.px[k] = grid.originX + i * grid.step + 0.5 * (grid.windowSize - 1);
+      g.py[k] = grid.originY + j * grid.step + 0.5 * (grid.windowSize - 1);
+      g.x[k] = mapping.worldX(g.px[k]);
+      g.z[k] = mapping.worldZ(g.py[k]);
+    }
+  return g;
+}
+
+}  // namespace
+
+PivField pivWindowGrid(int width, int height, const PivOptions& o) {
+  PivField f;
+  const int n = o.windowSize;
+  if (n > width || n > height) throw std::invalid_argument("piv: window larger than the image");
+  f.windowSize = n;
+  f.step = std::max(1, int(std::lround(n * (1.0 - o.overlap))));
+  f.resize((width - n) / f.step + 1, (height - n) / f.step + 1);
+  f.originX = (width - n - (f.nx - 1) * f.step) / 2;
+  f.originY = (height - n - (f.ny - 1) * f.step) / 2;
+  return f;
+}
+
+ParticleSnapshot takeSnapshot(const State& state, double zShift) {
+  ParticleSnapshot s;
+  s.time = state.time;
+  s.zShift = zShift;
+  int maxId = -1;
+  for (int i = 0; i < state.nParticles; ++i) maxId = std::max(maxId, int(state.id[i]));
+  s.position.assign(size_t(maxId + 1), Vec3{});
+  s.radius.assign(size_t(maxId + 1), 0.0);
+  for (int i = 0; i < state.nParticles; ++i) {
+    if (state.invMass[i] == 0) continue;  // glued wall beads
+    s.position[state.id[i]] = state.position[i];
+    s.radius[state.id[i]] = state.radius[i];
+  }
+  return s;
+}
+
+VelocityGrid particleField(const Model& model, const ParticleSnapshot& a, const ParticleSnapshot& b,
+                           const PixelMapping& mapping, const PivField& grid, ParticleLayer layer,
+                           bool flux) {
+  VelocityGrid g = emptyGrid(grid, mapping);
+  const double dt = b.time - a.time;
+  if (dt <= 0) throw std::invalid_argument("particleField: snapshots out of order");
+  std::vector<double> volume(g.size(), 0.0);
+  const int n = grid.windowSize, step = grid.step;
+  const size_t ids = std::min(a.radius.size(), b.radius.size());
+  // each particle counts in every (overlapping) window whose pixel area holds its centre at a
+  for (size_t id = 0; id < ids; ++id) {
+    const double r = a.radius[id];
+    if (r <= 0 || b.radius[id] <= 0) continue;
+    const Vec3& p = a.position[id];
+    if (layer == ParticleLayer::Front && p.y > 2 * r) continue;
+    const double cx = mapping.pixelX(p.x), cy = mapping.pixelY(p.z + a.zShift);
+    const Vec3 d = b.position[id] - p;
+    const double dz = d.z + b.zShift - a.zShift;
+    // window i covers pixel centres originX + i step ... + n - 1, i.e. cx in [c0 - 0.5, c0 + n - 0.5)
+    const int iHi = int(std::floor((cx + 0.5 - grid.originX) / step));
+    const int jHi = int(std::floor((cy + 0.5 - grid.originY) / step));
+    for (int j = std::max(0, jHi - n / step); j <= std::min(grid.ny - 1, jHi); ++j) {
+      const double y0 = grid.originY + j * step - 0.5;
+      if (cy < y0 || cy >= y0 + n) continue;
+      for (int i = std::max(0, iHi - n / step); i <= std::min(grid.nx - 1, iHi); ++i) {
+        const double x0 = grid.originX + i * step - 0.5;
+        if (cx < x0 || cx >= x0 + n) continue;
+        const int k = grid.index(i, j);
+        g.vx[k] += d.x;
+        g.vz[k] += dz;
+        g.weight[k] += 1;
+        volume[k] += 4.0 / 3.0 * kPi * r * r * r;
+      }
+    }
+  }
+  // eqs. 3.4-3.5, and f = ε_s v with ε_s over the window area times the box depth
+  const double cellVolume = double(n) * n / (mapping.pixelsPerMeter * mapping.pixelsPerMeter) * model.box.size.y;
+  for (size_t k = 0; k < g.size(); ++k) {
+    if (g.weight[k] == 0) continue;
+    const double scale = (flux ? volume[k] / cellVolume : 1.0) / (g.weight[k] * dt);
+    g.vx[k] *= scale;
+    g.vz[k] *= scale;
+    g.valid[k] = 1;
+  }
+  return g;
+}
+
+VelocityGrid pivVelocity(const PivField& field, const PixelMapping& mapping, double dt) {
+  VelocityGrid g = emptyGrid(field, mapping);
+  const double factor = 1.0 / (mapping.pixelsPerMeter * dt);
+  for (size_t k = 0; k < g.size(); ++k) {
+    g.vx[k] = field.dx[k] * factor;
+    g.vz[k] = -field.dy[k] * factor;  // image y runs down
+    g.valid[k] = field.valid[k];
+    g.weight[k] = field.valid[k] ? 1 : 0;
+  }
+  return g;
+}
+
+void FieldAverage::add(const VelocityGrid& f) {
+  if (fields_ == 0) {
+    sum_ = f;
+    std::fill(sum_.vx.begin(), sum_.vx.end(), 0.0);
+    std::fill(sum_.vz.begin(), sum_.vz.end(), 0.0);
+    std::fill(sum_.weight.begin(), sum_.weight.end(), 0.0);
+    particles_.assign(f.size(), 0.0);
+  }
+  if (f.size() != sum_.size()) throw std::invalid_argument("FieldAverage: fields on different grids");
+  for (size_t k = 0; k < f.size(); ++k) {
+    particles_[k] += f.weight[k];
+    if (!f.valid[k]) continue;
+    sum_.vx[k] += f.vx[k];
+    sum_.vz[k] += f.vz[k];
+    sum_.weight[k] += 1;
+  }
+  ++fields_;
+}
+
+VelocityGrid FieldAverage::mean() const {
+  VelocityGrid m = sum_;
+  for (size_t k = 0; k < m.size(); ++k) {
+    m.valid[k] = m.weight[k] > 0;
+    if (m.valid[k]) m.vx[k] /= m.weight[k], m.vz[k] /= m.weight[k];
+  }
+  return m;
+}
+
+std::vector<double> FieldAverage::meanWeight() const {
+  std::vector<double> w = particles_;
+  for (double& v : w) v /= std::max(1, fields_);
+  return w;
+}
+
+VelocityGrid difference(const VelocityGrid& a, const VelocityGrid& b) {
+  if (a.size() != b.size()) throw std::invalid_argument("difference: fields on different grids");
+  VelocityGrid d = a;
+  for (size_t k = 0; k < d.size(); ++k) {
+    d.valid[k] = a.valid[k] && b.valid[k];
+    d.vx[k] = d.valid[k] ? a.vx[k] - b.vx[k] : 0.0;
+    d.vz[k] = d.valid[k] ? a.vz[k] - b.vz[k] : 0.0;
+  }
+  return d;
+}
+
+std::vector<uint8_t> interiorMask(const VelocityGrid& field, const std::vector<double>& particlesPerWindow,
+                                  const Model& model, double margin, double fill) {
+  const double full = particlesPerWindow.empty()
+                          ? 0.0
+                          : *std::max_element(particlesPerWindow.begin(), particlesPerWindow.end());
+  std::vector<uint8_t> mask(field.size(), 0);
+  if (field.nx == 0) return mask;
+  for (size_t k = 0; k < field.size(); ++k) {
+    const bool awayFromWalls = field.x[k] >= margin && field.x[k] <= model.box.size.x - margin;
+    mask[k] = field.valid[k] && awayFromWalls && particlesPerWindow[k] >= fill * full && full > 0;
+  }
+  return mask;
+}
+
+void writeRadialProfilesCsv(const std::string& path, const VelocityGrid& f, const std::vector<double>& heights) {
+  std::vector<int> rows;
+  for (double h : heights) {
+    int best = 0;
+    for (int j = 0; j < f.ny; ++j)
+      if (std::abs(f.z[size_t(j) * f.nx] - h) < std::abs(f.z[size_t(best) * f.nx] - h)) best = j;
+    rows.push_back(best);
+  }
+  std::ofstream out(path + ".tmp");
+  out << "x";
+  char cell[64];
+  for (int j : rows) {
+    std::snprintf(cell, sizeof cell, ",vz@%.4g", f.z[size_t(j) * f.nx]);
+    out << cell;
+  }
+  out << "\n";
+  for (int i = 0; i < f.nx; ++i) {
+    std::snprintf(cell, sizeof cell, "%.6g", f.x[i]);
+    out << cell;
+    for (int j : rows) {
+      const size_t k = size_t(j) * f.nx + i;
+      if (f.valid[k]) std::snprintf(cell, sizeof cell, ",%.6g", f.vz[k]);
+      else std::snprintf(cell, sizeof cell, ",");
+      out << cell;
+    }
+    out << "\n";
+  }
+  commit(out, path);
+}
+
+void writeVelocityGridCsv(const std::string& path, const VelocityGrid& f) {
+  std::ofstream out(path + ".tmp");
+  out << "px,py,x,z,vx,vz,weight,valid\n";
+  char line[256];
+  for (size_t k = 0; k < f.size(); ++k) {
+    std::snprintf(line, sizeof line, "%.2f,%.2f,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n", f.px[k], f.py[k], f.x[k], f.z[k],
+                  f.vx[k], f.vz[k], f.weight[k], int(f.valid[k]));
+    out << line;
+  }
+  commit(out, path);
+}
+
+}  // namespace vibrobed::sim

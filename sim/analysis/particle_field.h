@@ -1,0 +1,92 @@
+// Particle-average velocity fields on the PIV window grid (thesis eqs. 3.4-3.5, §5.4): the mean
+// displacement over Δt = 1/f of the front-layer (or all) particles per interrogation window, the
+// solids flux ε_s·v, their time averages, interior masks and radial v_z profiles (fig. 3.19).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/analysis/piv.h"
+#include "sim/model.h"
+#include "sim/state.h"
+
+namespace vibrobed::sim {
+
+// Box (or lab) frame (x, z) <-> pixels of the front camera: pixel centres at integers, (0, 0)
+// the top-left pixel, x right, y down. Column c covers x in [xLeft + c/s, xLeft + (c+1)/s].
+struct PixelMapping {
+  double pixelsPerMeter = 0;  // s [px/m]
+  double xLeft = 0;           // [m] x at the left image edge
+  double zTop = 0;            // [m] z at the top image edge
+  int width = 0, height = 0;  // [px]
+  double pixelX(double x) const { return (x - xLeft) * pixelsPerMeter - 0.5; }
+  double pixelY(double z) const { return (zTop - z) * pixelsPerMeter - 0.5; }
+  double worldX(double px) const { return xLeft + (px + 0.5) / pixelsPerMeter; }
+  double worldZ(double py) const { return zTop - (py + 0.5) / pixelsPerMeter; }
+};
+
+// The window grid computePiv uses on an image of this size (same nx, ny, step, origin).
+PivField pivWindowGrid(int width, int height, const PivOptions& options);
+
+// Mobile particle positions by persistent id at one instant; zShift is added to z (the box
+// position in the lab frame, 0 for a camera fixed to the box).
+struct ParticleSnapshot {
+  double time = 0;                 // [s]
+  double zShift = 0;               // [m]
+  std::vector<Vec3> position;      // [m] (max id + 1) box frame
+  std::vector<double> radius;      // [m] (max id + 1), 0 = no mobile particle with this id
+};
+ParticleSnapshot takeSnapshot(const State& state, double zShift = 0);
+
+enum class ParticleLayer { Front, Depth };  // centre within one diameter of y = 0 | all
+
+// One velocity field on the window grid in SI units; k = j * nx + i as in PivField.
+struct VelocityGrid {
+  int nx = 0, ny = 0;
+  std::vector<double> px, py;    // [px] window centre in the image
+  std::vector<double> x, z;      // [m] window centre, camera frame
+  std::vector<double> vx, vz;    // [m/s] (flux fields: ε_s v [m/s])
+  std::vector<double> weight;    // particles per window (instantaneous) or fields averaged
+  std::vector<uint8_t> valid;
+  size_t size() const { return vx.size(); }
+};
+
+// Eqs. 3.4-3.5 between two snapshots: the mean displacement / Δt of the particles whose centre
+// (at a) lies in each window; with flux, ε_s v (ε_s = particle volume / (window area · L_y)).
+VelocityGrid particleField(const Model& model, const ParticleSnapshot& a, const ParticleSnapshot& b,
+                           const PixelMapping& mapping, const PivField& grid, ParticleLayer layer,
+                           bool flux = false);
+
+// A time-averaged PIV field (displacements in px over dt) in SI units on the same grid.
+VelocityGrid pivVelocity(const PivField& field, const PixelMapping& mapping, double dt);
+
+// Running time average of instantaneous fields, skipping invalid windows (§3.4.2).
+class FieldAverage {
+ public:
+  void add(const VelocityGrid& field);
+  VelocityGrid mean() const;  // weight = number of fields that contributed
+  std::vector<double> meanWeight() const;  // mean instantaneous weight (particles per window)
+  int fields() const { return fields_; }
+
+ private:
+  VelocityGrid sum_;
+  std::vector<double> particles_;
+  int fields_ = 0;
+};
+
+// a - b where both are valid.
+VelocityGrid difference(const VelocityGrid& a, const VelocityGrid& b);
+
+// Windows of the bed interior: at least `margin` [m] from the side walls x = 0 and x = L_x,
+// and holding at least `fill` times the largest mean front-layer particle count (below the
+// expanding top of the bed).
+std::vector<uint8_t> interiorMask(const VelocityGrid& field, const std::vector<double>& particlesPerWindow,
+                                  const Model& model, double margin, double fill = 0.7);
+
+// v_z against x of the window row nearest each height (fig. 3.19): "x,vz@<z>..." CSV.
+void writeRadialProfilesCsv(const std::string& path, const VelocityGrid& field,
+                            const std::vector<double>& heights);
+// "px,py,x,z,vx,vz,weight,valid" rows, written atomically.
+void writeVelocityGridCsv(const std::string& path, const VelocityGrid& field);
+
+}  // namespace vibrobed::sim
