@@ -123,9 +123,13 @@ void PivOutput::finish(const sim::Model& model) {
   sim::writeVelocityGridCsv(dir_ + "/solids_flux.csv", flux);
   sim::writeVelocityGridCsv(dir_ + "/difference.csv", diff);
 
-  // the bed interior: two diameters from the side walls, windows at least 70 % full
-  const std::vector<uint8_t> interior =
-      sim::interiorMask(diff, front_.meanWeight(), model, 4 * model.species[0].radius + 0.5 * options_.window / m.pixelsPerMeter);
+  // the bed interior: windows two diameters from the side walls, one window below the loose top (thesis §3.4.1: the upper rows of vectors are unreliable)
+  const std::vector<uint8_t> bed =
+      sim::interiorMask(diff, front_.meanWeight(), model, 4 * model.species[0].radius + 0.5 * options_.window / m.pixelsPerMeter,
+                        std::max(1, piv_.windowSize / grid_.step));
+  // ... where PIV works: the median test kept the window in at least 90 % of the pairs
+  std::vector<uint8_t> interior = bed;
+  for (size_t k = 0; k < interior.size(); ++k) interior[k] = bed[k] && piv.weight[k] >= 0.9 * double(fields_.size());
   const double rmsFront = sim::spatialRms(front.vx, front.vz, &interior);
   const double rmsPiv = sim::spatialRms(piv.vx, piv.vz, &interior);
   rmsDifference_ = sim::spatialRms(diff.vx, diff.vz, &interior);
@@ -149,6 +153,8 @@ void PivOutput::finish(const sim::Model& model) {
   json.add("rms_piv", rmsPiv);
   json.add("rms_difference", rmsDifference_);
   json.add("rms_difference_relative", rmsFront > 0 ? rmsDifference_ / rmsFront : 0.0);
+  const double rmsFrontBed = sim::spatialRms(front.vx, front.vz, &bed);
+  json.add("rms_difference_relative_without_validity", rmsFrontBed > 0 ? sim::spatialRms(diff.vx, diff.vz, &bed) / rmsFrontBed : 0.0);
   json.add("rms_particle_depth", sim::spatialRms(depth.vx, depth.vz, &interior));
   json.add("rms_solids_flux", sim::spatialRms(flux.vx, flux.vz, &interior));
   writeHistograms(dir_, "piv", piv, json);

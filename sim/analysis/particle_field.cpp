@@ -171,15 +171,17 @@ VelocityGrid difference(const VelocityGrid& a, const VelocityGrid& b) {
 }
 
 std::vector<uint8_t> interiorMask(const VelocityGrid& field, const std::vector<double>& particlesPerWindow,
-                                  const Model& model, double margin, double fill) {
+                                  const Model& model, double margin, int clearanceRows, double fill) {
   const double full = particlesPerWindow.empty()
                           ? 0.0
                           : *std::max_element(particlesPerWindow.begin(), particlesPerWindow.end());
   std::vector<uint8_t> mask(field.size(), 0);
   if (field.nx == 0) return mask;
-  for (size_t k = 0; k < field.size(); ++k) {
+  const auto filled = [&](int k) { return full > 0 && particlesPerWindow[k] >= fill * full; };
+  for (int k = 0; k < int(field.size()); ++k) {
+    const int above = k - clearanceRows * field.nx;
     const bool awayFromWalls = field.x[k] >= margin && field.x[k] <= model.box.size.x - margin;
-    mask[k] = field.valid[k] && awayFromWalls && particlesPerWindow[k] >= fill * full && full > 0;
+    mask[k] = field.valid[k] && awayFromWalls && filled(k) && above >= 0 && filled(above);
   }
   return mask;
 }
