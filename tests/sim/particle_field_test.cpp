@@ -1,0 +1,79 @@
+// Tests sim/analysis/particle_field.cpp: the window grid equals computePiv's, eqs. 3.4-3.5 for a
+// uniform displacement, the front-layer selection, the solids flux, time averaging and profiles.
+#include "sim/analysis/particle_field.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+namespace vibrobed::sim {
+namespace {
+
+struct Bed {
+  Model model;
+  State state;
+  PixelMapping mapping{1000, 0, 0.1, 100, 100};  // 1 px = 1 mm, 100 x 100 mm
+  Bed() {
+    model.box.size = {0.1, 0.01, 0.1};
+    for (int i = 0; i < 400; ++i) {  // a 20 x 20 lattice in x-z, alternately front and back
+      state.position.push_back({0.0025 + 0.005 * (i % 20), i % 2 ? 0.001 : 0.008, 0.0025 + 0.005 * (i / 20)});
+      state.radius.push_back(0.001);
+      state.invMass.push_back(1);
+      state.id.push_back(i);
+    }
+    state.nParticles = 400;
+  }
+};
+
+TEST(ParticleFieldTest, WindowGridEqualsThePivGrid) {
+  PivOptions o;
+  const GreyImage a(100, 80);
+  const PivField piv = computePiv(a, a, o);
+  const PivField grid = pivWindowGrid(100, 80, o);
+  EXPECT_EQ(grid.nx, piv.nx);
+  EXPECT_EQ(grid.ny, piv.ny);
+  EXPECT_EQ(grid.originX, piv.originX);
+  EXPECT_EQ(grid.originY, piv.originY);
+  EXPECT_EQ(grid.step, piv.step);
+}
+
+TEST(ParticleFieldTest, UniformDisplacementFrontLayerAndFlux) {
+  Bed b;
+  const ParticleSnapshot a = takeSnapshot(b.state);
+  for (Vec3& p : b.state.position) p += Vec3{0.001, 0, -0.002};
+  b.state.time = 0.04;
+  const ParticleSnapshot c = takeSnapshot(b.state);
+  const PivField grid = pivWindowGrid(100, 100, PivOptions{});
+  const VelocityGrid front = particleField(b.model, a, c, b.mapping, grid, ParticleLayer::Front);
+  const VelocityGrid depth = particleField(b.model, a, c, b.mapping, grid, ParticleLayer::Depth);
+  const VelocityGrid flux = particleField(b.model, a, c, b.mapping, grid, ParticleLayer::Depth, true);
+  for (size_t k = 0; k < front.size(); ++k) {
+    ASSERT_TRUE(front.valid[k]);
+    EXPECT_NEAR(front.vx[k], 0.025, 1e-12);
+    EXPECT_NEAR(front.vz[k], -0.05, 1e-12);
+    EXPECT_GT(depth.weight[k], front.weight[k]);  // half the lattice is at the back
+    EXPECT_GT(front.weight[k], 0);
+    // 32 x 32 mm windows hold about 41 particles of 4.19 mm^3 in 32 x 32 x 10 mm^3
+    const double eps = depth.weight[k] * 4.18879e-9 / (0.032 * 0.032 * 0.01);
+    EXPECT_NEAR(flux.vz[k], -0.05 * eps, 1e-6);
+  }
+  FieldAverage mean;
+  mean.add(front);
+  mean.add(front);
+  EXPECT_NEAR(mean.mean().vz[0], -0.05, 1e-12);
+  EXPECT_EQ(mean.mean().weight[0], 2);
+  EXPECT_NEAR(difference(front, front).vx[3], 0, 1e-15);
+}
+
+TEST(ParticleFieldTest, PivVelocityTurnsImageYIntoUpwardZ) {
+  PivField f = pivWindowGrid(64, 64, PivOptions{});
+  for (size_t k = 0; k < f.size(); ++k) f.dx[k] = 1, f.dy[k] = -2, f.valid[k] = 1;
+  const PixelMapping m{1000, 0, 0.064, 64, 64};
+  const VelocityGrid v = pivVelocity(f, m, 0.1);
+  EXPECT_NEAR(v.vx[0], 0.01, 1e-12);
+  EXPECT_NEAR(v.vz[0], 0.02, 1e-12);
+  EXPECT_NEAR(v.z[0], m.worldZ(v.py[0]), 1e-12);
+}
+
+}  // namespace
+}  // namespace vibrobed::sim
