@@ -43,6 +43,8 @@ void addPivRunOptions(CLI::App& c, PivRunOptions& o) {
   c.add_option("--piv-window", o.window, "interrogation window [px], 16..128")->capture_default_str();
   c.add_option("--piv-overlap", o.overlap, "window overlap fraction")->capture_default_str();
   c.add_option("--piv-passes", o.passes, "correlation passes")->check(CLI::Range(1, 8))->capture_default_str();
+  c.add_option("--piv-shift", o.shift, "window placement in passes > 1")
+      ->check(CLI::IsMember({"integer", "subpixel", "deform"}))->capture_default_str();
   c.add_option("--piv-px-per-d", o.camera.pixelsPerDiameter, "image pixels per particle diameter")
       ->check(CLI::Range(1.0, 64.0))->capture_default_str();
   c.add_option("--piv-dark-fraction", o.camera.darkFraction, "fraction of dark tracer beads per species")
@@ -60,6 +62,8 @@ PivOutput::PivOutput(const PivRunOptions& options, const sim::Model& model, doub
   piv_.windowSize = options_.window;
   piv_.overlap = options_.overlap;
   piv_.passes = options_.passes;
+  if (options_.shift == "subpixel") piv_.windowShift = sim::WindowShift::SubPixel;
+  if (options_.shift == "deform") piv_.windowShift = sim::WindowShift::Deform;
   options_.camera.labFrame = options_.labFrame;
   const double period = 1 / v.frequency, phase = options_.phaseDegrees / 360;
   tolerance_ = std::max(1e-12, 0.5 * model.particleTimeStep * std::max(1, model.particleStepsPerGasStep));
@@ -123,13 +127,17 @@ void PivOutput::finish(const sim::Model& model) {
   sim::writeVelocityGridCsv(dir_ + "/solids_flux.csv", flux);
   sim::writeVelocityGridCsv(dir_ + "/difference.csv", diff);
 
-  // the bed interior: windows two diameters from the side walls, one window below the loose top (thesis §3.4.1: the upper rows of vectors are unreliable)
+  // the bed interior: windows two diameters from the side walls and the plate, one window below the loose top (thesis §3.4.1: the upper rows of vectors are unreliable)
   const std::vector<uint8_t> bed =
       sim::interiorMask(diff, front_.meanWeight(), model, 4 * model.species[0].radius + 0.5 * options_.window / m.pixelsPerMeter,
-                        std::max(1, piv_.windowSize / grid_.step));
+                        std::max(1, piv_.windowSize / grid_.step), 0.75,
+                        options_.labFrame ? 2 * model.vibration.amplitude : 0.0);
   // ... where PIV works: the median test kept the window in at least 90 % of the pairs
   std::vector<uint8_t> interior = bed;
   for (size_t k = 0; k < interior.size(); ++k) interior[k] = bed[k] && piv.weight[k] >= 0.9 * double(fields_.size());
+  sim::VelocityGrid interiorDiff = diff;
+  interiorDiff.valid = interior;
+  sim::writeVelocityGridCsv(dir_ + "/difference_interior.csv", interiorDiff);
   const double rmsFront = sim::spatialRms(front.vx, front.vz, &interior);
   const double rmsPiv = sim::spatialRms(piv.vx, piv.vz, &interior);
   rmsDifference_ = sim::spatialRms(diff.vx, diff.vz, &interior);

@@ -22,6 +22,7 @@ struct PivRunOptions {
   int window = 32;              // --piv-window [px]
   double overlap = 0.75;        // --piv-overlap
   int passes = 2;               // --piv-passes
+  std::string shift = "integer";  // --piv-shift: integer | subpixel | deform (sim::WindowShift)
   double phaseDegrees = 0;      // --piv-phase
   bool labFrame = false;        // --piv-lab-frame
   render::PivCameraOptions camera;  // --piv-px-per-d, --piv-dark-fraction

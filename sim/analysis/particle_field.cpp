@@ -171,7 +171,8 @@ VelocityGrid difference(const VelocityGrid& a, const VelocityGrid& b) {
 }
 
 std::vector<uint8_t> interiorMask(const VelocityGrid& field, const std::vector<double>& particlesPerWindow,
-                                  const Model& model, double margin, int clearanceRows, double fill) {
+                                  const Model& model, double margin, int clearanceRows, double fill,
+                                  double zPlate) {
   const double full = particlesPerWindow.empty()
                           ? 0.0
                           : *std::max_element(particlesPerWindow.begin(), particlesPerWindow.end());
@@ -180,7 +181,8 @@ std::vector<uint8_t> interiorMask(const VelocityGrid& field, const std::vector<d
   const auto filled = [&](int k) { return full > 0 && particlesPerWindow[k] >= fill * full; };
   for (int k = 0; k < int(field.size()); ++k) {
     const int above = k - clearanceRows * field.nx;
-    const bool awayFromWalls = field.x[k] >= margin && field.x[k] <= model.box.size.x - margin;
+    const bool awayFromWalls = field.x[k] >= margin && field.x[k] <= model.box.size.x - margin &&
+                               field.z[k] >= zPlate + margin;
     mask[k] = field.valid[k] && awayFromWalls && filled(k) && above >= 0 && filled(above);
   }
   return mask;

@@ -78,11 +78,13 @@ class FieldAverage {
 VelocityGrid difference(const VelocityGrid& a, const VelocityGrid& b);
 
 // Windows of the bed interior (thesis §3.4.1: PIV fails near the walls and at the expanding top):
-// centre at least `margin` [m] from the side walls x = 0 and x = L_x, and this window and the one
+// centre at least `margin` [m] from the side walls x = 0 and x = L_x and from the plate z = 0
+// (z = zPlate in the lab frame), and this window and the one
 // `clearanceRows` rows above it holding at least `fill` times the largest mean front-layer
 // particle count per window.
 std::vector<uint8_t> interiorMask(const VelocityGrid& field, const std::vector<double>& particlesPerWindow,
-                                  const Model& model, double margin, int clearanceRows, double fill = 0.75);
+                                  const Model& model, double margin, int clearanceRows, double fill = 0.75,
+                                  double zPlate = 0);
 
 // v_z against x of the window row nearest each height (fig. 3.19): "x,vz@<z>..." CSV.
 void writeRadialProfilesCsv(const std::string& path, const VelocityGrid& field,
