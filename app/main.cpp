@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app::registerScenesCommand(root, exitCode);
   app::registerBenchCommand(root, exitCode);
   app::registerPivCommand(root, exitCode);
+  app::registerVerifyCommand(root, exitCode);
   app::registerGuiCommand(root, exitCode);  // and the GUI when no subcommand is given
   try {
     root.parse(argc, argv);

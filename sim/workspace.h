@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/gas/gas_workspace.h"
 #include "sim/profile.h"
 #include "sim/vec3.h"
 
@@ -50,6 +51,7 @@ struct Workspace {
   bool forcesValid = false;                     // velocity Verlet: force holds F(t)
   double maxOverlapRatio = 0;                   // max delta / d of the last contact pass [-]
   Profile profile;
+  GasWorkspace gas;                             // gas solver scratch (empty when the gas is off)
 };
 
 }  // namespace vibrobed::sim

@@ -1,0 +1,211 @@
+// Gas-particle momentum exchange, thesis §2.2.3 and appendix A (eqs. 2.11, 2.29, 2.42-2.43).
+//
+// Design note (momentum conservation with stiff coupling):
+//  * weights: a particle's cell weights w_ic (void_fraction.cpp) go to the two faces normal to
+//    d of each cell, 1/2 each (eq. 2.43): W_if; U_if = W_if eps_f / eps_c, so that the particle
+//    sees its cells' interstitial velocity (buildCellCoupling). Fixed-velocity faces get their
+//    beta too: solveGas ignores it, gasStats turns it into the wall pressure (bed pressure drop).
+//    The particle sees u_i = sum_f U_if u_f, the gas takes beta_f = sum_i U_if c'_i / V and
+//    betaVelocity_f = sum_i W_if c'_i v_i / V, so the two sides match term by term. On a face with
+//    a fixed velocity (wall, inflow) that part of the reaction is taken by the wall, as the gas
+//    velocity there is prescribed. Away from such faces the exchange is exact (below).
+//  * once per DT (mapDragToGrid, before solveGas): c_i = 6 pi mu R F(Re, eps) (eq. 2.11) and the
+//    backward-Euler factor c'_i = c_i / (1 + DT c_i / m_i), held for the DT. The gas treats
+//    beta_f = sum_i U_if c'_i / V implicitly, so a stiff beta (small particles) cannot make the
+//    gas step unstable.
+//  * after solveGas (first addDragForces of the next DT): F_i = c'_i (u_i' - v_i) with the new
+//    gas velocity and the same v_i and weights, held over the DT's sub-steps. Sum_i F_i DT then
+//    equals, to round-off, the drag impulse the gas lost in its step, and a particle's velocity
+//    change by drag over one DT is at most (u - v) DT c/m / (1 + DT c/m) < |u - v|: no overshoot
+//    however stiff. The price is a one-DT lag and a drag reduced by 1/(1 + DT/tau_p), negligible
+//    for the thesis particles (DT/tau_p < 1e-3).
+#include "sim/coupling/drag.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/coupling/drag_closures.h"
+#include "sim/coupling/void_fraction.h"
+#include "sim/gas/flow_solver.h"
+#include "sim/gas/grid.h"
+#include "sim/vibration.h"
+
+namespace vibrobed::sim {
+
+namespace {
+
+double clampedEps(const GasModel& gas, double eps) { return std::fmax(eps, gas.minVoidFraction); }
+
+// dp/dx_d on a solved face (ghost pressure behind Pressure faces)
+double faceGradient(const GasGrid& g, const GasState& s, int d, std::array<int, 3> ijk) {
+  const int f = g.face(d, ijk);
+  double pl, pr;
+  if (ijk[d] == 0) {
+    pl = s.boundaryPressure[d][f];
+  } else {
+    auto l = ijk;
+    l[d] -= 1;
+    pl = s.pressure[g.cell(l)];
+  }
+  pr = ijk[d] == g.n[d] ? s.boundaryPressure[d][f] : s.pressure[g.cell(ijk)];
+  return (pr - pl) / g.h[d];
+}
+
+// the per-cell table from the current gas fields: eps, rho; the interstitial velocity
+// sum_d 1/2 (eps_lo u_lo + eps_hi u_hi) / eps_cell, which stays right next to a jump in eps;
+// grad p as the mean of the two face gradients, a fixed face taking the gradient of its
+// momentum balance at rest (buoyancy stays whole next to a wall)
+void buildCellCoupling(const GasModel& gas, const GasGrid& g, const GasState& s, const Vec3& body,
+                       std::vector<GasCellCoupling>& table) {
+  table.resize(g.nCells());
+  for (int k = 0; k < g.n[2]; ++k)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) {
+        const std::array<int, 3> ijk{i, j, k};
+        const int c = g.cell(ijk);
+        GasCellCoupling& t = table[c];
+        t.eps = clampedEps(gas, s.voidFraction[c]);
+        t.rho = s.density[c];
+        for (int d = 0; d < 3; ++d) {
+          auto lo = ijk, hi = ijk;
+          lo[d] -= 1;
+          hi[d] += 1;
+          const double epsLo = ijk[d] == 0 ? t.eps : 0.5 * (t.eps + clampedEps(gas, s.voidFraction[g.cell(lo)]));
+          const double epsHi = ijk[d] == g.n[d] - 1 ? t.eps : 0.5 * (t.eps + clampedEps(gas, s.voidFraction[g.cell(hi)]));
+          t.faceLo[d] = g.face(d, ijk);
+          const int faceHi = g.face(d, hi);
+          t.lo[d] = epsLo / t.eps;
+          t.hi[d] = epsHi / t.eps;
+          t.solvedLo[d] = faceSolved(faceKind(gas, d, ijk[d]));
+          t.solvedHi[d] = faceSolved(faceKind(gas, d, hi[d]));
+          t.velocity[d] = 0.5 * (t.lo[d] * s.velocity[d][t.faceLo[d]] + t.hi[d] * s.velocity[d][faceHi]);
+          // on a fixed-velocity face: the gradient its momentum balance at rest implies,
+          // dp/dx = -(beta u - betaVelocity) / eps + rho (g - a) (gas weight and drag reaction)
+          auto fixedGradient = [&](int f) {
+            return -(s.beta[d][f] * s.velocity[d][f] - s.betaVelocity[d][f]) / t.eps + t.rho * body[d];
+          };
+          double grad = 0;
+          if (!(d == 1 && gas.twoDimensional())) {
+            const double gl = t.solvedLo[d] ? faceGradient(g, s, d, ijk) : fixedGradient(t.faceLo[d]);
+            const double gh = t.solvedHi[d] ? faceGradient(g, s, d, hi) : fixedGradient(faceHi);
+            grad = 0.5 * (gl + gh);
+          }
+          t.pressureGradient[d] = grad;
+        }
+      }
+}
+
+// g - a_box at the current time (box frame)
+Vec3 bodyAcceleration(const Model& model, const State& state) {
+  return model.gravity - Vec3{0, 0, boxMotionAt(model.vibration, state.time).a};
+}
+
+// the CSR weights belong to GasState::couplingPosition; rebuilt when another workspace made them
+// (particles added after the last mapping have no coupling until the next one)
+void ensureParticleWeights(const Model& model, const State& state, Workspace& work) {
+  const int mapped = std::min<int>(state.nParticles, state.gas.couplingPosition.size());
+  const GasParticleWeights& pw = work.gas.particleWeights;
+  if (static_cast<int>(pw.start.size()) >= mapped + 1) return;
+  computeParticleWeights(model, state.gas.couplingPosition, state.radius, mapped, work.gas.particleWeights);
+}
+
+}  // namespace
+
+void mapDragToGrid(const Model& model, State& state, Workspace& work) {
+  const GasModel& gas = model.gas;
+  const GasGrid g(gas);
+  GasState& s = state.gas;
+  const int n = state.nParticles;
+  const double V = g.volume(), mu = gas.viscosity;
+  std::vector<GasCellCoupling>& table = work.gas.cellCoupling;
+  buildCellCoupling(gas, g, s, bodyAcceleration(model, state), table);
+  s.couplingPosition = state.position;
+  s.couplingVelocity = state.velocity;
+  s.dragCoefficient.resize(n);
+  ensureParticleWeights(model, state, work);
+  const GasParticleWeights& pw = work.gas.particleWeights;
+  // per particle, in parallel: c'_i from the local eps, rho and slip velocity
+#pragma omp parallel for schedule(static) num_threads(work.nThreads)
+  for (int p = 0; p < n; ++p) {
+    double eps = 0, rho = 0;
+    Vec3 u;
+    for (int e = pw.start[p]; e < pw.start[p + 1]; ++e) {
+      const GasCellCoupling& t = table[pw.cell[e]];
+      eps += pw.weight[e] * t.eps;
+      rho += pw.weight[e] * t.rho;
+      u += pw.weight[e] * t.velocity;
+    }
+    const double R = state.radius[p];
+    const double Re = 2 * R * rho * eps * norm(u - s.couplingVelocity[p]) / mu;
+    const double c = 6 * M_PI * mu * R * dragFactor(gas.closure, Re, eps);  // eq. 2.11
+    s.dragCoefficient[p] = c / (1 + gas.timeStep * c * state.invMass[p]);
+  }
+  // onto the faces, serially (the sums are then independent of the thread count)
+  for (int d = 0; d < 3; ++d) {
+    s.beta[d].assign(g.nFaces(d), 0.0);
+    s.betaVelocity[d].assign(g.nFaces(d), 0.0);
+  }
+  std::array<int, 3> stride;
+  for (int d = 0; d < 3; ++d) {
+    const auto ext = g.faceExtent(d);
+    stride[d] = d == 0 ? 1 : d == 1 ? ext[0] : ext[0] * ext[1];
+  }
+  for (int p = 0; p < n; ++p) {
+    const double cHeld = s.dragCoefficient[p] / V;
+    const Vec3& v = s.couplingVelocity[p];
+    for (int e = pw.start[p]; e < pw.start[p + 1]; ++e) {
+      const GasCellCoupling& t = table[pw.cell[e]];
+      const double W = 0.5 * pw.weight[e] * cHeld;
+      for (int d = 0; d < 3; ++d) {
+        s.beta[d][t.faceLo[d]] += W * t.lo[d];
+        s.betaVelocity[d][t.faceLo[d]] += W * v[d];
+        s.beta[d][t.faceLo[d] + stride[d]] += W * t.hi[d];
+        s.betaVelocity[d][t.faceLo[d] + stride[d]] += W * v[d];
+      }
+    }
+  }
+  s.particleForceStale = true;
+}
+
+void addDragForces(const Model& model, State& state, Workspace& work) {
+  const GasModel& gas = model.gas;
+  GasState& s = state.gas;
+  const int n = state.nParticles;
+  if (s.particleForceStale || static_cast<int>(s.particleForce.size()) != n) {
+    const GasGrid g(gas);
+    std::vector<GasCellCoupling>& table = work.gas.cellCoupling;
+    buildCellCoupling(gas, g, s, bodyAcceleration(model, state), table);
+    ensureParticleWeights(model, state, work);
+    const GasParticleWeights& pw = work.gas.particleWeights;
+    s.particleForce.assign(n, Vec3{});
+    s.particleDrag.assign(n, Vec3{});
+    const int mapped = std::min<int>(n, s.dragCoefficient.size());
+#pragma omp parallel for schedule(static) num_threads(work.nThreads)
+    for (int p = 0; p < mapped; ++p) {
+      Vec3 u, gradP;
+      for (int e = pw.start[p]; e < pw.start[p + 1]; ++e) {
+        const GasCellCoupling& t = table[pw.cell[e]];
+        u += pw.weight[e] * t.velocity;
+        gradP += pw.weight[e] * t.pressureGradient;
+      }
+      const double R = state.radius[p];
+      const Vec3 drag = s.dragCoefficient[p] * (u - s.couplingVelocity[p]);  // eq. 2.11, held over DT
+      s.particleDrag[p] = drag;
+      s.particleForce[p] = drag - (4.0 / 3.0 * M_PI * R * R * R) * gradP;
+    }
+    s.particleForceStale = false;
+  }
+  for (int p = 0; p < n; ++p)
+    if (state.invMass[p] > 0) state.force[p] += s.particleForce[p];
+}
+
+void initGasState(const Model& model, State& state) {
+  if (!model.gas.enabled) return;
+  allocateGasState(model, state.gas);
+  Workspace scratch;
+  computeVoidFraction(model, state, scratch);
+  setHydrostaticGas(model, state);
+  mapDragToGrid(model, state, scratch);
+}
+
+}  // namespace vibrobed::sim
