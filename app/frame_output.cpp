@@ -97,7 +97,7 @@ bool FrameOutput::done() const {
 void FrameOutput::capture(const sim::Model& model, const sim::State& state) {
   assert(gl_ && "capture() needs frames requested (check wantsFrameAt first)");
   gl_->context.makeCurrent();
-  gl_->renderer.draw(render::buildDrawList(model, state, view_), camera_, options_.width, options_.height);
+  gl_->renderer.draw(render::buildDrawList(model, state, view_, gasView_.update(model, state)), camera_, options_.width, options_.height);
   char name[32];
   std::snprintf(name, sizeof name, "frame_%05d.png", written_);
   // PNG encoding (~100 ms at 1280x720 with stb) runs on another thread while the run steps on

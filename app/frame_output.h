@@ -9,6 +9,7 @@
 
 #include "render/camera.h"
 #include "render/draw_list.h"
+#include "render/gas_view.h"
 #include "sim/model.h"
 #include "sim/state.h"
 
@@ -52,6 +53,7 @@ class FrameOutput {
   bool done() const;
   FrameOptions options_;
   render::ViewOptions view_;
+  render::GasView gasView_;
   render::Camera camera_;
   double start_ = 0, end_ = 0, period_ = 0, vibrationStart_ = 0, spacing_ = 0, next_ = 0;
   double tolerance_ = 1e-12;  // half a gas step DT: a frame time counts as reached within it

@@ -95,6 +95,7 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
   int exitCode = 0;
   {
     render::Renderer renderer;
+    render::GasView gasView;
     renderer.style.legendBar = false;  // the View panel draws the legend with its numbers
     const std::vector<std::string> script = scriptLines(opt.script);
     size_t next = 0;
@@ -130,7 +131,7 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
       s.advance();
       if (s.frame % 4 == 0) s.sample();
 
-      const render::DrawList list = render::buildDrawList(s.model, s.state, s.view);
+      const render::DrawList list = render::buildDrawList(s.model, s.state, s.view, gasView.update(s.model, s.state));
       s.legend = list.legend;
       const int viewX = std::min(width - 1, int(kPanelWidth * pixelRatio));
       const int viewWidth = std::max(1, width - viewX - int(kStatsWidth * pixelRatio));

@@ -76,11 +76,13 @@ void controlsPanel(GuiSession& s) {
   ImGui::Text("dt = %.3g s (K_N = %.1f steps per contact)", s.model.particleTimeStep, s.model.stepsPerContact);
 
   float bar = float(c.gasPressure / kBar);
-  ImGui::BeginDisabled(!s.model.gas.enabled);
   if (ImGui::SliderFloat("gas pressure [bar]", &bar, 0, 100, bar == 0 ? "vacuum" : "%.3g", ImGuiSliderFlags_Logarithmic))
-    c.gasPressure = bar * kBar, changed = true;
-  ImGui::EndDisabled();
-  if (!s.model.gas.enabled) ImGui::TextDisabled("gas: vacuum (no gas solver in this scene/build)");
+    c.gasPressure = bar < 1e-4f ? 0.0 : bar * kBar, changed = true;
+  if (s.model.gas.enabled)
+    ImGui::Text("gas: %d x %d x %d cells, DT = %.3g s", s.model.gas.cells[0], s.model.gas.cells[1], s.model.gas.cells[2],
+                s.model.gas.timeStep);
+  else
+    ImGui::TextDisabled("gas: vacuum (no gas stages run)");
   if (changed) s.pendingChanged = true;
   if (!s.controlError.empty()) ImGui::TextColored({1, 0.35f, 0.3f, 1}, "%s", s.controlError.c_str());
 

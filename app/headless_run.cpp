@@ -14,6 +14,7 @@
 #include "sim/analysis/bed_stats.h"
 #include "sim/check.h"
 #include "sim/errors.h"
+#include "sim/gas/flow_solver.h"
 #include "sim/step.h"
 
 namespace vibrobed::app {
@@ -99,6 +100,15 @@ int runHeadless(const RunOptions& opt) {
   summary.add("wall_time", seconds);
   summary.add("particle_steps_per_s", seconds > 0 ? particleSteps / seconds : 0.0);
   summary.add("neighbor_rebuilds", static_cast<long long>(work.neighbors.builds));
+  summary.add("gas", model.gas.enabled);
+  if (model.gas.enabled) {
+    const sim::GasStats g = sim::gasStats(model, state, work);
+    summary.add("gas_cells", model.gas.nCells());
+    summary.add("gas_steps", static_cast<long long>(p.gasSteps));
+    summary.add("gas_cells_per_s", p.gas > 0 ? static_cast<double>(model.gas.nCells()) * p.gasSteps / p.gas : 0.0);
+    summary.add("gas_mass_change", g.relativeMassChange);
+    summary.add("gas_and_coupling_fraction", p.total > 0 ? (p.gas + p.voidFraction + p.drag) / p.total : 0.0);
+  }
   summary.add("stats_rows", stats.rows());
   const sim::BedStats b = sim::computeBedStats(model, state);
   summary.add("final_h_rel", b.hRel);

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "sim/analysis/bed_stats.h"
+#include "sim/gas/flow_solver.h"
 
 namespace vibrobed::app {
 
@@ -18,7 +19,10 @@ StatsWriter::StatsWriter(const std::string& path, const sim::Model& model) {
   if (!file_) throw std::runtime_error("cannot write " + path);
   std::fprintf(file_, "t,box_z,kinetic_energy,rotational_energy,max_overlap_ratio");
   for (const sim::Species& s : model.species) std::fprintf(file_, ",mean_height_%s", s.name.c_str());
-  std::fprintf(file_, ",h_rel,bed_height,bed_gap,neighbor_rebuilds\n");
+  std::fprintf(file_, ",h_rel,bed_height,bed_gap,neighbor_rebuilds");
+  if (model.gas.enabled)
+    std::fprintf(file_, ",gas_mass,gas_mass_change,pressure_iterations,max_mass_defect,bed_pressure_drop");
+  std::fprintf(file_, "\n");
   std::fflush(file_);
 }
 
@@ -31,7 +35,13 @@ void StatsWriter::writeRow(const sim::Model& model, const sim::State& state, con
   std::fprintf(file_, "%.9g,%.9g,%.9g,%.9g,%.6g", b.time, b.boxZ, b.kineticEnergy, b.rotationalEnergy,
                work.maxOverlapRatio);
   for (double h : b.meanHeight) std::fprintf(file_, ",%.9g", h);
-  std::fprintf(file_, ",%.9g,%.9g,%.9g,%lld\n", b.hRel, b.bedHeight, b.bedBottom, work.neighbors.builds);
+  std::fprintf(file_, ",%.9g,%.9g,%.9g,%lld", b.hRel, b.bedHeight, b.bedBottom, work.neighbors.builds);
+  if (model.gas.enabled) {
+    const sim::GasStats g = sim::gasStats(model, state, work);
+    std::fprintf(file_, ",%.12g,%.6g,%d,%.6g,%.9g", g.mass, g.relativeMassChange, g.pressureIterations, g.maxMassDefect,
+                 g.bedPressureDrop);
+  }
+  std::fprintf(file_, "\n");
   std::fflush(file_);
   ++rows_;
 }

@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "sim/errors.h"
+#include "sim/coupling/drag.h"
+#include "sim/gas/compile_gas.h"
 #include "sim/scene/compile_scene.h"
 
 namespace vibrobed::sim {
@@ -41,6 +43,7 @@ Controls currentControls(const Model& m) {
     c.normalStiffness = m.pairs[0].normalStiffness;
   }
   if (!m.wallPairs.empty()) c.wallFriction = m.wallPairs[0].friction;
+  c.gasPressure = m.gas.enabled ? m.gas.initialPressure : 0;
   return c;
 }
 
@@ -55,8 +58,8 @@ void applyControls(const Controls& c, Model& model, State& state) {
   check(c.restitution > 0 && c.restitution <= 1, "contact.restitution_normal", "(0, 1]", "restitution out of range");
   check(c.normalStiffness > 0 && c.normalStiffness <= 1e9, "contact.normal_stiffness", "(0, 1e9] N/m",
         "stiffness out of range");
-  check(c.gasPressure == now.gasPressure || model.gas.enabled, "gas.pressure", "the gas solver",
-        "gas pressure needs the gas solver, which this build does not have yet");
+  check(std::isfinite(c.gasPressure) && c.gasPressure >= 0 && c.gasPressure <= 1e8, "gas.pressure", "[0, 1e8] Pa",
+        "gas pressure out of range");
 
   Model next = model;
   Vibration& v = next.vibration;
@@ -79,7 +82,24 @@ void applyControls(const Controls& c, Model& model, State& state) {
     for (PairParameters& p : next.wallPairs)
       p = rederive(p, c.normalStiffness, c.restitution != now.restitution ? c.restitution : p.restitutionNormal,
                    c.wallFriction != now.wallFriction ? c.wallFriction : p.friction);
-  if (pairsChange || wallsChange) finalizeTimeStep(next, 0, "contact.normal_stiffness");
+  const bool gasChange = c.gasPressure != now.gasPressure;
+  if (gasChange) {
+    if (c.gasPressure == 0) {
+      next.gas.enabled = false;  // vacuum: the gas stages stop, the grid is kept for a later change
+    } else if (!state.gas.pressure.empty()) {
+      next.gas.enabled = true;   // the scene's own grid and boundaries at the new pressure
+      next.gas.initialPressure = c.gasPressure;
+    } else {
+      // a vacuum scene gets the default grid of a [gas] table (docs/scenes.md)
+      const Scene air = parseScene("[gas]\npressure = " + fmt(c.gasPressure) + "\n", "controls");
+      SceneReader reader(air);
+      compileGas(reader, next);
+    }
+    next.gasTimeStep = next.gas.enabled ? next.gas.timeStep : 0;
+  }
+  if (pairsChange || wallsChange || gasChange) finalizeTimeStep(next, 0, "contact.normal_stiffness");
+  // the gas restarts at rest relative to the box, hydrostatic at the new pressure
+  if (gasChange && next.gas.enabled) initGasState(next, state);
   model = std::move(next);
 }
 

@@ -89,8 +89,46 @@ TEST(ControlsTest, InvalidValuesThrowAndLeaveTheModel) {
   EXPECT_DOUBLE_EQ(c.model.vibration.amplitude, 0.2e-3);
   EXPECT_DOUBLE_EQ(c.model.pair(0, 0).friction, 0.2);
   k = currentControls(c.model);
-  k.gasPressure = 1e5;
-  EXPECT_THROW(applyControls(k, c.model, c.state), SceneError);  // no gas solver yet
+  k.gasPressure = -1;
+  EXPECT_THROW(applyControls(k, c.model, c.state), SceneError);
+  EXPECT_FALSE(c.model.gas.enabled);
+}
+
+}  // namespace
+}  // namespace vibrobed::sim
+
+namespace vibrobed::sim {
+namespace {
+
+TEST(ControlsTest, GasPressureSwitchesVacuumAndAir) {
+  Compiled c = test::compileInline(kScene);
+  ASSERT_FALSE(c.model.gas.enabled);
+  EXPECT_EQ(currentControls(c.model).gasPressure, 0);
+  // vacuum -> air: the default grid of a [gas] table, DT and sub-steps follow
+  Controls air = currentControls(c.model);
+  air.gasPressure = 101325;
+  applyControls(air, c.model, c.state);
+  EXPECT_TRUE(c.model.gas.enabled);
+  EXPECT_EQ(c.model.gas.initialPressure, 101325);
+  EXPECT_GT(c.model.particleStepsPerGasStep, 1);
+  EXPECT_NEAR(c.model.particleTimeStep * c.model.particleStepsPerGasStep, c.model.gas.timeStep, 1e-15);
+  ASSERT_EQ(static_cast<int>(c.state.gas.pressure.size()), c.model.gas.nCells());
+  Workspace work;
+  prepareWorkspace(c.model, c.state, work, 1);
+  for (int k = 0; k < 20; ++k) step(c.model, c.state, work);
+  // 10 bar: the gas restarts hydrostatic at the new pressure
+  Controls dense = currentControls(c.model);
+  dense.gasPressure = 1e6;
+  applyControls(dense, c.model, c.state);
+  double pMin = 1e300;
+  for (double p : c.state.gas.pressure) pMin = std::min(pMin, p);
+  EXPECT_GT(pMin, 0.99e6);
+  // back to vacuum: no gas stages, one particle step per step()
+  Controls vacuum = currentControls(c.model);
+  vacuum.gasPressure = 0;
+  applyControls(vacuum, c.model, c.state);
+  EXPECT_FALSE(c.model.gas.enabled);
+  EXPECT_EQ(c.model.particleStepsPerGasStep, 1);
 }
 
 }  // namespace

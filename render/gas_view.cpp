@@ -1,0 +1,24 @@
+// GasView: cell-centred lab-frame gas velocity (box velocity added) for the arrow and field passes.
+#include "render/gas_view.h"
+
+#include "sim/gas/flow_solver.h"
+
+namespace vibrobed::render {
+
+const GasGrid* GasView::update(const sim::Model& model, const sim::State& state) {
+  if (!model.gas.enabled || state.gas.pressure.empty()) return nullptr;
+  const sim::GasModel& g = model.gas;
+  velocity_.resize(g.nCells());
+  for (int c = 0; c < g.nCells(); ++c) velocity_[c] = sim::labGasVelocity(model, state, c);
+  grid_.nx = g.cells[0];
+  grid_.ny = g.cells[1];
+  grid_.nz = g.cells[2];
+  grid_.cellSize = {g.cellSize[0], g.cellSize[1], g.cellSize[2]};
+  grid_.origin = {0, 0, 0};
+  grid_.voidFraction = &state.gas.voidFraction;
+  grid_.pressure = &state.gas.pressure;
+  grid_.velocity = &velocity_;
+  return &grid_;
+}
+
+}  // namespace vibrobed::render
