@@ -269,7 +269,7 @@ Compiled compileScene(const Scene& scene) {
 
   double rMaxAll = 0, rMinAll = 1e300;
   for (const Species& s : m.species) rMaxAll = std::max(rMaxAll, s.radiusMax), rMinAll = std::min(rMinAll, s.radiusMin);
-  m.neighborSkin = r.number("neighbor.skin", 0.2 * rMaxAll, Range::positive(10 * rMaxAll, "m"));
+  const double skin = r.number("neighbor.skin", 0, Range::nonNegative(10 * rMaxAll, "m (0 = automatic)"));
   m.sortEveryRebuilds = r.integer("neighbor.sort_every", 20, Range::closed(0, 1e6));
   m.maxOverlapLimit = r.number("check.max_overlap", 0.05, Range::closed(1e-4, 0.5, "fraction of d"));
 
@@ -288,6 +288,11 @@ Compiled compileScene(const Scene& scene) {
   } catch (const SceneError& e) {
     throw r.error(e.key, e.allowed, e.detail);
   }
+
+  // automatic skin (eq. 2.21): 0.2 R_max, or what the plate speed covers in ~25 steps if more, so
+  // that a fast vibrated bed of small particles does not rebuild its lists every few steps
+  m.neighborSkin = skin > 0 ? skin
+                            : std::max(0.2 * rMaxAll, 50.0 * m.vibration.amplitude * m.vibration.omega() * m.particleTimeStep);
 
   const int failed = depositParticles(m, pack, st);
   if (failed > 0) {
