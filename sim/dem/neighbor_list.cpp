@@ -132,13 +132,15 @@ void buildPairs(const Model& model, const State& state, Workspace& work) {
           if (y < 0 || y >= g.ny) continue;
           const int row = (z * g.ny + y) * g.nx;
           const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, g.nx - 1);
-          // cells x0..x1 of this row are contiguous in `items`
-          for (int k = g.cellStart[row + x0]; k < g.cellStart[row + x1 + 1]; ++k) {
-            const int j = g.items[k];
-            if (j <= i) continue;
-            if (fixedI && state.invMass[j] == 0) continue;  // two glued particles never interact
-            const double cut = ri + state.radius[j] + skin;
-            if (norm2(state.position[j] - pi) < cut * cut) out.push_back(j);
+          for (int cell = row + x0; cell <= row + x1; ++cell) {
+            // a cell's items are ascending: start past i (partners j > i only)
+            const std::int32_t* end = g.items.data() + g.cellStart[cell + 1];
+            for (const std::int32_t* it = std::upper_bound(g.items.data() + g.cellStart[cell], end, i); it != end; ++it) {
+              const int j = *it;
+              if (fixedI && state.invMass[j] == 0) continue;  // two glued particles never interact
+              const double cut = ri + state.radius[j] + skin;
+              if (norm2(state.position[j] - pi) < cut * cut) out.push_back(j);
+            }
           }
         }
       }
