@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "app/commands.h"
+#include "app/run_analysis.h"
 #include "app/run_output.h"
 #include "app/scene_files.h"
 #include "sim/analysis/bed_stats.h"
@@ -44,6 +45,7 @@ int runHeadless(const RunOptions& opt) {
   sim::Workspace work;
   sim::prepareWorkspace(model, state, work, opt.threads);
   StatsWriter stats(out + "/stats.csv", model);
+  RunAnalysis analysis(model);
   std::fprintf(stderr, "vibrobed run %s: %d particles, dt = %.4g s (K_N = %.3g), %d sub-steps per DT, %s\n",
                model.name.c_str(), state.nParticles, model.particleTimeStep, model.stepsPerContact,
                model.particleStepsPerGasStep, model.gas.enabled ? "gas on" : "vacuum (no gas stages)");
@@ -63,6 +65,7 @@ int runHeadless(const RunOptions& opt) {
         nextOutput += model.outputInterval;
       }
       sim::step(model, state, work);
+      analysis.afterStep(model, state);
       if (!opt.quiet && wall() > nextProgress) {
         progress(state.time, model.endTime, wall(), false);
         nextProgress = wall() + 1.0;
@@ -97,6 +100,7 @@ int runHeadless(const RunOptions& opt) {
   summary.add("stats_rows", stats.rows());
   const sim::BedStats b = sim::computeBedStats(model, state);
   summary.add("final_h_rel", b.hRel);
+  if (status == "completed") analysis.write(model, state, out, summary);  // profile.csv, cycle.csv
   std::string profile = "{";
   const std::pair<const char*, double> stages[] = {
       {"neighbor_list", p.neighborList}, {"body_forces", p.bodyForces}, {"contacts", p.contacts}, {"walls", p.walls},

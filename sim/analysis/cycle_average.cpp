@@ -22,7 +22,7 @@ BedExtent measureBedExtent(const Model& model, const State& state) {
   bottoms.reserve(state.nParticles);
   centres.reserve(state.nParticles);
   for (int i = 0; i < state.nParticles; ++i) {
-    if (state.invMass[i] == 0) continue;
+    if (state.invMass[i] == 0 || !std::isfinite(state.position[i].z)) continue;
     const double r = state.radius[i];
     bottoms.push_back(state.position[i].z - r);
     centres.push_back(state.position[i].z);

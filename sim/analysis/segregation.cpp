@@ -2,12 +2,13 @@
 //
 // The classifier works in a volume coordinate, not in height: the bed is cut into
 // `slices` (10) layers of equal solids volume, bottom up, so the loose surface of a bed in
-// flight weighs no more than it holds. With c_s the densest-species (bronze) volume fraction of
+// flight weighs no more than it holds; small beds get fewer slices (at least 3), so that each
+// holds about 100 particles where it can. With c_s the densest-species (bronze) volume fraction of
 // slice s and c0 that of the whole bed:
 //   1. intensity of segregation (Danckwerts) I = rms_s(c_s - c0) / sqrt(c0 (1 - c0)); 0 for a
-//      perfect mix, 1 for complete separation. I < 0.3 is "mixed". A random mix of N particles
-//      per slice gives I ~ 1/sqrt(N) (0.07 for the 2,400-particle small bed); complete bronze on
-//      top of the 1:3 thesis mixture gives I = 0.93.
+//      perfect mix, 1 for complete separation. I < 0.3 is "mixed". A random mix of n particles
+//      per slice gives I ~ 1/sqrt(n) (0.1 for 100); complete bronze on top of the 1:3 thesis
+//      mixture gives I = 0.93 with 10 slices, 0.82 with 3.
 //   2. the bronze-rich layer runs from the level below which 10 % of the bronze lies to the
 //      level below which 90 % lies (within a height bin the solids are taken as evenly spread).
 //   3. a glass-rich layer exists above (below) it when at least 15 % of the glass volume lies
@@ -50,7 +51,7 @@ ConcentrationProfile computeConcentrationProfile(const Model& model, const State
   p.volume.assign(size_t(nBins) * p.nSpecies, 0.0);
   double lo = 1e300, hi = -1e300;
   for (int i = 0; i < state.nParticles; ++i) {
-    if (state.invMass[i] == 0) continue;
+    if (state.invMass[i] == 0 || !std::isfinite(state.position[i].z)) continue;
     lo = std::min(lo, state.position[i].z - state.radius[i]);
     hi = std::max(hi, state.position[i].z + state.radius[i]);
   }
@@ -58,10 +59,11 @@ ConcentrationProfile computeConcentrationProfile(const Model& model, const State
   p.bottom = lo;
   p.binHeight = (hi - lo) / nBins;
   for (int i = 0; i < state.nParticles; ++i) {
-    if (state.invMass[i] == 0) continue;
+    if (state.invMass[i] == 0 || !std::isfinite(state.position[i].z)) continue;
     const int bin = std::clamp(int((state.position[i].z - lo) / p.binHeight), 0, nBins - 1);
     const double r = state.radius[i];
     p.volume[size_t(bin) * p.nSpecies + state.species[i]] += 4.0 / 3.0 * kPi * r * r * r;
+    ++p.particles;
   }
   return p;
 }
@@ -83,7 +85,8 @@ ConcentrationProfile makeProfile(const std::vector<std::vector<double>>& v, int 
 
 SegregationMeasures measureSegregation(const ConcentrationProfile& p, const ClassifierThresholds& t) {
   SegregationMeasures m;
-  const int nSlices = std::max(1, t.slices);
+  int nSlices = std::max(1, t.slices);
+  if (p.particles > 0) nSlices = std::clamp(p.particles / std::max(1, t.particlesPerSlice), std::min(3, nSlices), nSlices);
   double total = 0, dense = 0;
   for (int b = 0; b < p.nBins(); ++b) total += p.solidsVolume(b), dense += p.binVolume(b, p.densest);
   m.sliceFraction.assign(nSlices, 0.0);

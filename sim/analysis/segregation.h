@@ -18,6 +18,7 @@ struct ConcentrationProfile {
   int densest = 0;                         // species whose layer is classified (bronze)
   std::vector<std::string> speciesNames;   // (nSpecies)
   std::vector<double> volume;              // [m^3] (nBins x nSpecies) row-major
+  int particles = 0;                       // particles counted; 0 = unknown (synthetic profile)
 
   int nBins() const { return nSpecies ? int(volume.size()) / nSpecies : 0; }
   double binVolume(int bin, int species) const { return volume[size_t(bin) * nSpecies + species]; }
@@ -34,7 +35,7 @@ ConcentrationProfile makeProfile(const std::vector<std::vector<double>>& volumeP
                                  double bottom = 0, double binHeight = 1);
 
 struct SegregationMeasures {
-  std::vector<double> sliceFraction;  // densest-species fraction in equal-solids-volume slices, bottom up
+  std::vector<double> sliceFraction;  // densest fraction in equal-solids-volume slices, bottom up
   double meanFraction = 0;            // c0: densest-species fraction of the whole bed [-]
   double intensity = 0;               // Danckwerts intensity of segregation I in [0, 1] [-]
   double otherAbove = 0;  // share of the other species' volume above 90 % of the densest one [-]
@@ -43,7 +44,8 @@ struct SegregationMeasures {
 
 // Classifier thresholds; the defaults are documented in segregation.cpp and docs/validation.md.
 struct ClassifierThresholds {
-  int slices = 10;             // equal-solids-volume slices the bed is cut into
+  int slices = 10;             // equal-solids-volume slices the bed is cut into (at most)
+  int particlesPerSlice = 100;  // fewer slices for small beds, so each holds this many
   double mixedIntensity = 0.3;  // I below this: "mixed"
   double layerQuantile = 0.1;  // the densest-rich layer runs from this quantile to 1 - it
   double otherShare = 0.15;    // a glass-rich layer must hold at least this share of the glass

@@ -83,6 +83,18 @@ TEST(Segregation, IntensityThreshold) {
   EXPECT_EQ(classifySegregation(gradient(0.25), strict), "mixed");
 }
 
+TEST(Segregation, SmallBedsGetFewerSlices) {
+  ConcentrationProfile p = layer(15, 19);
+  p.particles = 400;  // 4 slices of 100 particles
+  const SegregationMeasures m = measureSegregation(p);
+  EXPECT_EQ(m.sliceFraction.size(), 4u);
+  EXPECT_EQ(classifySegregation(m), "top");
+  p.particles = 50;  // never fewer than 3
+  EXPECT_EQ(measureSegregation(p).sliceFraction.size(), 3u);
+  p.particles = 1e6;
+  EXPECT_EQ(measureSegregation(p).sliceFraction.size(), 10u);
+}
+
 TEST(Segregation, DegenerateProfiles) {
   EXPECT_EQ(classifySegregation(makeProfile({}, 0)), "mixed");
   EXPECT_EQ(classifySegregation(profileOf([](int) { return 1.0; })), "mixed");  // one species only
