@@ -10,5 +10,6 @@ void registerRunCommand(CLI::App& root, int& exitCode);      // app/headless_run
 void registerScenesCommand(CLI::App& root, int& exitCode);   // app/scenes_command.cpp
 void registerBenchCommand(CLI::App& root, int& exitCode);    // app/bench.cpp
 void registerPivCommand(CLI::App& root, int& exitCode);      // app/piv_run.cpp
+void registerSweepCommand(CLI::App& root, int& exitCode);    // app/sweep.cpp
 
 }  // namespace vibrobed::app

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app::registerScenesCommand(root, exitCode);
   app::registerBenchCommand(root, exitCode);
   app::registerPivCommand(root, exitCode);
+  app::registerSweepCommand(root, exitCode);
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

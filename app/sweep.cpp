@@ -1,0 +1,246 @@
+// `vibrobed sweep SCENE --vary f=a:b:step ...`: runs every grid point headlessly as a child
+// `vibrobed run` (up to --jobs at once) into DIR/point_K/, then writes DIR/results.csv and
+// DIR/phase_diagram.png (thesis fig. 4.1). Resumable; --point K and --collect split a sweep
+// over a cluster scheduler.
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "app/commands.h"
+#include "app/phase_diagram.h"
+#include "app/run_output.h"
+#include "app/scene_files.h"
+#include "app/sweep_grid.h"
+
+namespace vibrobed::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SweepOptions {
+  std::string scene;
+  std::vector<std::string> vary;  // --vary name=spec
+  std::vector<std::string> sets;  // --set key=value for every point
+  double time = -1;               // --time [s]
+  std::string out;                // --out DIR
+  int jobs = 1;                   // --jobs
+  int threadsPerJob = 1;          // --threads-per-job
+  int point = -1;                 // --point K
+  bool collect = false;           // --collect
+};
+
+// Everything a point needs, fixed for the whole sweep.
+struct Sweep {
+  SweepOptions opt;
+  std::string scenePath;  // absolute
+  std::vector<SweepAxis> axes;
+  std::vector<SweepPoint> points;
+  SceneVibration vibration;
+};
+
+volatile std::sig_atomic_t gStopSignal = 0;
+void onStopSignal(int sig) { gStopSignal = sig; }
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ";") + x;
+  return s;
+}
+
+std::string timeText(double t) { return t >= 0 ? std::to_string(t) : "scene"; }
+
+bool isNumber(const std::string& s) {
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return !s.empty() && end && *end == '\0';
+}
+
+// A point is done when its summary says completed (or unstable: a deterministic outcome, not a
+// broken run) and point.json names the same scene, time and overrides as this sweep.
+bool pointIsDone(const Sweep& sw, const SweepPoint& p) {
+  const std::string dir = pointDir(sw.opt.out, p.index);
+  const std::string summary = readTextFile(dir + "/summary.json"), point = readTextFile(dir + "/point.json");
+  const auto status = jsonValue(summary, "status");
+  if (!status || (*status != "completed" && *status != "unstable")) return false;
+  return jsonValue(point, "overrides") == joined(pointOverrides(sw.axes, p, sw.vibration, sw.opt.sets)) &&
+         jsonValue(point, "time") == timeText(sw.opt.time) && jsonValue(point, "scene") == sw.scenePath;
+}
+
+void writePointJson(const Sweep& sw, const SweepPoint& p, const std::string& dir) {
+  JsonObject j;
+  j.add("point", p.index);
+  j.add("scene", sw.scenePath);
+  j.add("time", timeText(sw.opt.time));
+  for (size_t a = 0; a < sw.axes.size(); ++a) {
+    if (isNumber(p.values[a])) j.addRaw(sw.axes[a].name, p.values[a]);
+    else j.add(sw.axes[a].name, p.values[a]);
+  }
+  j.add("overrides", joined(pointOverrides(sw.axes, p, sw.vibration, sw.opt.sets)));
+  j.write(dir + "/point.json");
+}
+
+// Starts `vibrobed run` for one point (this very binary); output goes to DIR/point_K/log.txt.
+pid_t launchPoint(const Sweep& sw, const SweepPoint& p) {
+  const std::string dir = pointDir(sw.opt.out, p.index);
+  fs::create_directories(dir);
+  fs::remove(dir + "/summary.json");  // a stale summary must not mark a broken rerun as done
+  writePointJson(sw, p, dir);
+  std::vector<std::string> args = {"vibrobed", "run", sw.scenePath, "--out", dir, "--quiet",
+                                   "--threads", std::to_string(sw.opt.threadsPerJob)};
+  if (sw.opt.time >= 0) args.insert(args.end(), {"--time", std::to_string(sw.opt.time)});
+  for (const std::string& s : pointOverrides(sw.axes, p, sw.vibration, sw.opt.sets)) args.insert(args.end(), {"--set", s});
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string log = dir + "/log.txt";
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("sweep: cannot fork");
+  if (pid == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
+    execv("/proc/self/exe", argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+std::string describe(const Sweep& sw, const SweepPoint& p) {
+  std::string s;
+  for (size_t a = 0; a < sw.axes.size(); ++a) s += (a ? " " : "") + sw.axes[a].name + "=" + p.values[a];
+  return s;
+}
+
+void reportPoint(const Sweep& sw, const SweepPoint& p, double seconds) {
+  const std::string summary = readTextFile(pointDir(sw.opt.out, p.index) + "/summary.json");
+  std::fprintf(stderr, "sweep: point %d/%zu (%s): %s %s, h_rel = %s m, %.1f s\n", p.index, sw.points.size(),
+               describe(sw, p).c_str(), jsonValue(summary, "status").value_or("failed (see log.txt)").c_str(),
+               jsonValue(summary, "classification").value_or("").c_str(),
+               jsonValue(summary, "final_h_rel").value_or("-").c_str(), seconds);
+}
+
+// Runs the given points, at most --jobs at once. Returns false when stopped by a signal.
+bool runPoints(const Sweep& sw, const std::vector<int>& todo) {
+  using Clock = std::chrono::steady_clock;
+  struct sigaction act {};
+  act.sa_handler = onStopSignal;  // no SA_RESTART: waitpid returns on a signal
+  sigaction(SIGINT, &act, nullptr);
+  sigaction(SIGTERM, &act, nullptr);
+  std::map<pid_t, std::pair<int, Clock::time_point>> running;
+  size_t next = 0;
+  while ((next < todo.size() || !running.empty()) && !gStopSignal) {
+    while (next < todo.size() && int(running.size()) < sw.opt.jobs && !gStopSignal) {
+      const int k = todo[next++];
+      running[launchPoint(sw, sw.points[k])] = {k, Clock::now()};
+    }
+    int status = 0;
+    const pid_t done = waitpid(-1, &status, 0);
+    if (done <= 0) continue;
+    const auto it = running.find(done);
+    if (it == running.end()) continue;
+    reportPoint(sw, sw.points[it->second.first],
+                std::chrono::duration<double>(Clock::now() - it->second.second).count());
+    running.erase(it);
+  }
+  if (!gStopSignal) return true;
+  for (const auto& [pid, what] : running) kill(pid, SIGTERM);
+  for (const auto& [pid, what] : running) waitpid(pid, nullptr, 0);
+  std::fprintf(stderr, "sweep: stopped by signal %d; rerun the same command to resume\n", int(gStopSignal));
+  return false;
+}
+
+// results.csv and phase_diagram.png from the point folders. Returns the number of points not done.
+int collect(const Sweep& sw) {
+  std::string csv = "point";
+  for (const SweepAxis& a : sw.axes) csv += "," + a.name;
+  csv += ",classification,final_h_rel,status,wall_time\n";
+  std::vector<DiagramPoint> diagram;
+  int notDone = 0;
+  for (const SweepPoint& p : sw.points) {
+    const std::string dir = pointDir(sw.opt.out, p.index), summary = readTextFile(dir + "/summary.json");
+    std::string status = jsonValue(summary, "status").value_or(fs::exists(dir + "/log.txt") ? "failed" : "missing");
+    if (!summary.empty() && !pointIsDone(sw, p) && (status == "completed" || status == "unstable")) status = "stale";
+    notDone += status != "completed" && status != "unstable";
+    const std::string cls = status == "completed" ? jsonValue(summary, "classification").value_or("") : "";
+    csv += std::to_string(p.index);
+    for (const std::string& v : p.values) csv += "," + v;
+    csv += "," + cls + "," + jsonValue(summary, "final_h_rel").value_or("") + "," + status + "," +
+           jsonValue(summary, "wall_time").value_or("") + "\n";
+    // f and Gamma from the run itself, else from the grid
+    std::optional<std::string> f = jsonValue(summary, "frequency"), g = jsonValue(summary, "gamma");
+    for (size_t a = 0; a < sw.axes.size(); ++a) {
+      if (!f && sw.axes[a].name == "frequency") f = p.values[a];
+      if (!g && sw.axes[a].name == "gamma") g = p.values[a];
+    }
+    if (f && g && isNumber(*f) && isNumber(*g)) diagram.push_back({std::stod(*f), std::stod(*g), cls.empty() ? status : cls});
+  }
+  writeFileAtomically(sw.opt.out + "/results.csv", csv);
+  const std::string title = fs::path(sw.scenePath).stem().string() + ", t = " + timeText(sw.opt.time) + " s";
+  writePhaseDiagram(sw.opt.out + "/phase_diagram.png", diagram, title);
+  std::fprintf(stderr, "sweep: wrote %s/results.csv (%zu points, %d not done) and %s/phase_diagram.png\n",
+               sw.opt.out.c_str(), sw.points.size(), notDone, sw.opt.out.c_str());
+  return notDone;
+}
+
+int runSweep(const SweepOptions& opt) {
+  Sweep sw;
+  sw.opt = opt;
+  sw.scenePath = fs::absolute(resolveScenePath(opt.scene)).string();
+  for (const std::string& v : opt.vary) sw.axes.push_back(parseVaryOption(v));
+  sw.points = expandGrid(sw.axes);
+  sw.vibration = readSceneVibration(sw.scenePath, opt.sets);
+  fs::create_directories(opt.out);
+  if (opt.collect) return collect(sw) == 0 ? 0 : 1;
+
+  if (opt.point >= 0) {
+    if (opt.point >= int(sw.points.size()))
+      throw std::invalid_argument("--point " + std::to_string(opt.point) + ": the grid has " +
+                                  std::to_string(sw.points.size()) + " points (0.." +
+                                  std::to_string(sw.points.size() - 1) + ")");
+    if (pointIsDone(sw, sw.points[opt.point])) {
+      std::fprintf(stderr, "sweep: point %d already done; skipped\n", opt.point);
+      return 0;
+    }
+    if (!runPoints(sw, {opt.point})) return 130;
+    return pointIsDone(sw, sw.points[opt.point]) ? 0 : 1;
+  }
+
+  std::vector<int> todo;
+  for (const SweepPoint& p : sw.points)
+    if (!pointIsDone(sw, p)) todo.push_back(p.index);
+  std::fprintf(stderr, "sweep: %zu points, %zu done, %zu to run, %d at once\n", sw.points.size(),
+               sw.points.size() - todo.size(), todo.size(), opt.jobs);
+  if (!runPoints(sw, todo)) return 130;
+  return collect(sw) == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+void registerSweepCommand(CLI::App& root, int& exitCode) {
+  auto opt = std::make_shared<SweepOptions>();
+  CLI::App* cmd = root.add_subcommand("sweep", "Run a scene over a parameter grid: results.csv, phase_diagram.png");
+  cmd->add_option("scene", opt->scene, "Scene file or preset name")->required();
+  cmd->add_option("--vary", opt->vary,
+                  "name=a:b:step or name=v1,v2 (frequency, gamma, amplitude, pressure or a dotted scene key); "
+                  "repeatable, the first varies slowest")
+      ->required();
+  cmd->add_option("--set", opt->sets, "Override a scene key for every point: key=value (repeatable)");
+  cmd->add_option("--time", opt->time, "Simulated time of each point [s] (overrides time.end)");
+  cmd->add_option("--out", opt->out, "Sweep folder: point_K/, results.csv, phase_diagram.png")->required();
+  cmd->add_option("--jobs", opt->jobs, "Points run at once")->check(CLI::Range(1, 1024));
+  cmd->add_option("--threads-per-job", opt->threadsPerJob, "OpenMP threads of each point")->check(CLI::Range(1, 256));
+  cmd->add_option("--point", opt->point, "Run only point K (for job arrays); no results.csv")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--collect", opt->collect, "Only build results.csv and the diagram from the point folders");
+  cmd->callback([opt, &exitCode]() { exitCode = runSweep(*opt); });
+}
+
+}  // namespace vibrobed::app
