@@ -1,0 +1,235 @@
+// Tests app/sweep.cpp and app/sweep_grid.cpp: grid expansion and overrides, a 4-point sweep
+// through the built binary (results.csv, phase_diagram.png), --point / --collect, and a sweep
+// killed mid-way that a rerun completes without redoing finished points.
+#include "app/sweep_grid.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "render/image_io.h"
+
+namespace vibrobed::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kDir = fs::temp_directory_path() / ("vibrobed_sweep_test_" + std::to_string(::getpid()));
+
+struct Result {
+  int exitCode;
+  std::string output;
+};
+
+Result runBinary(const std::string& args) {
+  fs::create_directories(kDir);
+  const std::string log = (kDir / "command.log").string();
+  const int status = std::system((std::string(VIBROBED_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
+  return {WEXITSTATUS(status), readTextFile(log)};
+}
+
+fs::path writeScene(const std::string& name, const std::string& text) {
+  fs::create_directories(kDir);
+  std::ofstream(kDir / name) << text;
+  return kDir / name;
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// 200 particles, a few ms: each point runs in well under a second
+const char* kTiny = R"(
+[scene]
+name = "sweep-tiny"
+[box]
+size = [0.88e-3, 0.44e-3, 3e-3]
+[[species]]
+name = "bronze"
+density = 8900
+radius = 55e-6
+count = 50
+[[species]]
+name = "glass"
+density = 2525
+radius = 55e-6
+count = 150
+[vibration]
+frequency = 50
+amplitude = 0.2e-3
+[time]
+end = 0.01
+[output]
+interval = 0.005
+)";
+
+TEST(SweepGrid, RangesListsAndOrder) {
+  const SweepAxis f = parseVaryOption("frequency=25:200:25");
+  EXPECT_EQ(f.key, "vibration.frequency");
+  ASSERT_EQ(f.values.size(), 8u);
+  EXPECT_EQ(f.values.front(), "25");
+  EXPECT_EQ(f.values.back(), "200");
+  const SweepAxis g = parseVaryOption("gamma=0.1:0.3:0.1");  // no rounding loss of the end point
+  ASSERT_EQ(g.values.size(), 3u);
+  EXPECT_EQ(g.values[2], "0.3");
+  const SweepAxis mu = parseVaryOption("contact.friction=0,0.1,0.5");
+  EXPECT_EQ(mu.key, "contact.friction");
+  EXPECT_EQ(mu.values.size(), 3u);
+  EXPECT_EQ(parseVaryOption("pressure=1e5,1e7").key, "gas.pressure");
+  EXPECT_THROW(parseVaryOption("frequency"), std::invalid_argument);
+  EXPECT_THROW(parseVaryOption("frequency=1:2"), std::invalid_argument);
+  EXPECT_THROW(parseVaryOption("frequency=5:1:1"), std::invalid_argument);
+  EXPECT_THROW(parseVaryOption("frequency=1:x:1"), std::invalid_argument);
+  EXPECT_THROW(parseVaryOption("speed=1,2"), std::invalid_argument);  // neither known nor dotted
+
+  const std::vector<SweepPoint> grid = expandGrid({parseVaryOption("frequency=25,50"), parseVaryOption("gamma=6:10:2")});
+  ASSERT_EQ(grid.size(), 6u);
+  EXPECT_EQ(grid[1].values, (std::vector<std::string>{"25", "8"}));  // the first axis varies slowest
+  EXPECT_EQ(grid[5].values, (std::vector<std::string>{"50", "10"}));
+  EXPECT_EQ(grid[5].index, 5);
+}
+
+TEST(SweepGrid, GammaBecomesAmplitudeWhenTheSceneGivesAmplitude) {
+  const fs::path scene = writeScene("grid.toml", kTiny);
+  const std::vector<SweepAxis> axes = {parseVaryOption("frequency=50"), parseVaryOption("gamma=10")};
+  const SceneVibration v = readSceneVibration(scene.string(), {});
+  EXPECT_TRUE(v.hasAmplitude);
+  EXPECT_FALSE(v.hasGamma);
+  const std::vector<std::string> sets = pointOverrides(axes, expandGrid(axes)[0], v, {"contact.friction=0.2"});
+  ASSERT_EQ(sets.size(), 3u);
+  EXPECT_EQ(sets[0], "contact.friction=0.2");
+  EXPECT_EQ(sets[1], "vibration.frequency=50");
+  const double a = std::stod(sets[2].substr(sets[2].find('=') + 1));
+  EXPECT_EQ(sets[2].substr(0, sets[2].find('=')), "vibration.amplitude");
+  EXPECT_NEAR(a, 10 * 9.81 / std::pow(2 * M_PI * 50, 2), 1e-12);
+  // a scene that gives Gamma keeps it
+  SceneVibration g = v;
+  g.hasAmplitude = false, g.hasGamma = true;
+  EXPECT_EQ(pointOverrides(axes, expandGrid(axes)[0], g, {})[1], "vibration.gamma=10");
+}
+
+TEST(SweepGrid, JsonValues) {
+  const std::string j = "{\n  \"status\": \"completed\",\n  \"final_h_rel\": -1.5e-05,\n  \"n\": 3\n}\n";
+  EXPECT_EQ(jsonValue(j, "status"), "completed");
+  EXPECT_EQ(jsonValue(j, "final_h_rel"), "-1.5e-05");
+  EXPECT_EQ(jsonValue(j, "n"), "3");
+  EXPECT_FALSE(jsonValue(j, "missing"));
+}
+
+TEST(Sweep, FourPointsMakeResultsAndDiagram) {
+  const fs::path scene = writeScene("tiny.toml", kTiny);
+  const fs::path out = kDir / "four";
+  fs::remove_all(out);
+  const Result r = runBinary("sweep " + scene.string() + " --vary frequency=40:60:20 --vary gamma=2,3 --time 0.01 --jobs 2 --out " + out.string());
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.exitCode, 0);
+  const std::string csv = readTextFile((out / "results.csv").string());
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "point,frequency,gamma,classification,final_h_rel,status,wall_time");
+  EXPECT_EQ(lines(csv), 5);
+  EXPECT_NE(csv.find("\n3,60,3,"), std::string::npos);
+  EXPECT_EQ(csv.find("failed"), std::string::npos);
+  const std::string point = readTextFile((out / "point_3" / "point.json").string());
+  EXPECT_EQ(jsonValue(point, "frequency"), "60");
+  EXPECT_EQ(jsonValue(point, "gamma"), "3");
+  const std::string summary = readTextFile((out / "point_3" / "summary.json").string());
+  EXPECT_NEAR(std::stod(jsonValue(summary, "gamma").value()), 3.0, 1e-9);  // Gamma reached the run as A
+  EXPECT_TRUE(jsonValue(summary, "classification"));
+  const sim::GreyImage png = render::readGreyImage((out / "phase_diagram.png").string());
+  EXPECT_EQ(png.width, 800);
+  EXPECT_EQ(png.height, 480);
+}
+
+TEST(Sweep, PointByPointThenCollect) {
+  const fs::path scene = writeScene("tiny.toml", kTiny);
+  const fs::path out = kDir / "array";
+  fs::remove_all(out);
+  const std::string args = "sweep " + scene.string() + " --vary gamma=2,3 --time 0.005 --out " + out.string();
+  for (int k : {1, 0}) EXPECT_EQ(runBinary(args + " --point " + std::to_string(k)).exitCode, 0);
+  EXPECT_FALSE(fs::exists(out / "results.csv"));  // array tasks leave the table to --collect
+  const Result again = runBinary(args + " --point 1");
+  EXPECT_NE(again.output.find("already done"), std::string::npos);
+  const Result bad = runBinary(args + " --point 2");
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.output.find("the grid has 2 points"), std::string::npos);
+  const Result c = runBinary(args + " --collect");
+  std::printf("%s", c.output.c_str());
+  EXPECT_EQ(c.exitCode, 0);
+  const std::string csv = readTextFile((out / "results.csv").string());
+  EXPECT_EQ(lines(csv), 3);
+  EXPECT_NE(csv.find("\n1,3,"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "phase_diagram.png"));
+  // a changed grid marks old folders stale instead of reusing them
+  const Result other = runBinary("sweep " + scene.string() + " --vary gamma=4,5 --time 0.005 --out " + out.string() + " --collect");
+  EXPECT_NE(other.exitCode, 0);
+  EXPECT_NE(readTextFile((out / "results.csv").string()).find("stale"), std::string::npos);
+}
+
+TEST(Sweep, KilledSweepResumesWithoutRedoingFinishedPoints) {
+  const fs::path scene = writeScene("tiny.toml", kTiny);
+  const fs::path out = kDir / "killed";
+  fs::remove_all(out);
+  const std::string grid = "--vary frequency=40,50 --vary gamma=2,3 --time 0.04 --jobs 1 --out " + out.string();
+  // the whole sweep (parent and running child) dies at once, as on a lost node
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    setpgid(0, 0);
+    const std::string cmd = std::string(VIBROBED_BINARY) + " sweep " + scene.string() + " " + grid + " > " +
+                            (kDir / "killed.log").string() + " 2>&1";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  auto completed = [&](int k) { return fs::exists(out / ("point_" + std::to_string(k)) / "summary.json"); };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (!(completed(0) && completed(1)) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(-pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE(completed(0) && completed(1)) << readTextFile((kDir / "killed.log").string());
+  int finished = 0;
+  std::vector<fs::file_time_type> before;
+  for (int k = 0; k < 4; ++k) {
+    finished += completed(k);
+    before.push_back(completed(k) ? fs::last_write_time(out / ("point_" + std::to_string(k)) / "summary.json")
+                                  : fs::file_time_type{});
+  }
+  ASSERT_LT(finished, 4) << "the sweep finished before it could be killed";
+  EXPECT_FALSE(fs::exists(out / "results.csv"));
+
+  const Result r = runBinary("sweep " + scene.string() + " " + grid);
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.output.find(std::to_string(finished) + " done, " + std::to_string(4 - finished) + " to run"),
+            std::string::npos);
+  for (int k = 0; k < 4; ++k) {
+    const fs::path summary = out / ("point_" + std::to_string(k)) / "summary.json";
+    ASSERT_TRUE(fs::exists(summary));
+    if (before[k] != fs::file_time_type{}) {
+      EXPECT_EQ(fs::last_write_time(summary), before[k]) << "point " << k << " redone";
+    }
+  }
+  const std::string csv = readTextFile((out / "results.csv").string());
+  EXPECT_EQ(lines(csv), 5);
+  EXPECT_EQ(csv.find("failed"), std::string::npos);
+  // nothing left to do: a third run runs nothing
+  EXPECT_NE(runBinary("sweep " + scene.string() + " " + grid).output.find("4 done, 0 to run"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vibrobed::app
