@@ -2,6 +2,7 @@
 // `vibrobed run` (up to --jobs at once) into DIR/point_K/, then writes DIR/results.csv and
 // DIR/phase_diagram.png (thesis fig. 4.1). Resumable; --point K and --collect split a sweep
 // over a cluster scheduler.
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -57,7 +58,12 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
-std::string timeText(double t) { return t >= 0 ? std::to_string(t) : "scene"; }
+std::string timeText(double t) {
+  if (t < 0) return "scene";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", t);
+  return buf;
+}
 
 bool isNumber(const std::string& s) {
   char* end = nullptr;
@@ -97,7 +103,7 @@ pid_t launchPoint(const Sweep& sw, const SweepPoint& p) {
   writePointJson(sw, p, dir);
   std::vector<std::string> args = {"vibrobed", "run", sw.scenePath, "--out", dir, "--quiet",
                                    "--threads", std::to_string(sw.opt.threadsPerJob)};
-  if (sw.opt.time >= 0) args.insert(args.end(), {"--time", std::to_string(sw.opt.time)});
+  if (sw.opt.time >= 0) args.insert(args.end(), {"--time", timeText(sw.opt.time)});
   for (const std::string& s : pointOverrides(sw.axes, p, sw.vibration, sw.opt.sets)) args.insert(args.end(), {"--set", s});
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -128,7 +134,8 @@ void reportPoint(const Sweep& sw, const SweepPoint& p, double seconds) {
                jsonValue(summary, "final_h_rel").value_or("-").c_str(), seconds);
 }
 
-// Runs the given points, at most --jobs at once. Returns false when stopped by a signal.
+// Runs the given points, at most --jobs at once. A scene error (exit code 2: a bad key or value
+// in the grid) stops launching more. Returns false when stopped by a signal or a scene error.
 bool runPoints(const Sweep& sw, const std::vector<int>& todo) {
   using Clock = std::chrono::steady_clock;
   struct sigaction act {};
@@ -137,21 +144,30 @@ bool runPoints(const Sweep& sw, const std::vector<int>& todo) {
   sigaction(SIGTERM, &act, nullptr);
   std::map<pid_t, std::pair<int, Clock::time_point>> running;
   size_t next = 0;
+  bool sceneError = false;
   while ((next < todo.size() || !running.empty()) && !gStopSignal) {
-    while (next < todo.size() && int(running.size()) < sw.opt.jobs && !gStopSignal) {
+    while (next < todo.size() && int(running.size()) < sw.opt.jobs && !gStopSignal && !sceneError) {
       const int k = todo[next++];
       running[launchPoint(sw, sw.points[k])] = {k, Clock::now()};
     }
+    if (running.empty()) break;  // a scene error stopped the launches
     int status = 0;
     const pid_t done = waitpid(-1, &status, 0);
-    if (done <= 0) continue;
+    if (done < 0 && errno == ECHILD) break;
+    if (done <= 0) continue;  // a signal: the loop condition sees it
     const auto it = running.find(done);
     if (it == running.end()) continue;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 2 && !sceneError) {
+      sceneError = true;
+      const std::string log = pointDir(sw.opt.out, it->second.first) + "/log.txt";
+      std::fprintf(stderr, "sweep: point %d has a scene error; no more points started:\n%s", it->second.first,
+                   readTextFile(log).c_str());
+    }
     reportPoint(sw, sw.points[it->second.first],
                 std::chrono::duration<double>(Clock::now() - it->second.second).count());
     running.erase(it);
   }
-  if (!gStopSignal) return true;
+  if (!gStopSignal) return !sceneError;
   for (const auto& [pid, what] : running) kill(pid, SIGTERM);
   for (const auto& [pid, what] : running) waitpid(pid, nullptr, 0);
   std::fprintf(stderr, "sweep: stopped by signal %d; rerun the same command to resume\n", int(gStopSignal));
@@ -210,7 +226,8 @@ int runSweep(const SweepOptions& opt) {
       std::fprintf(stderr, "sweep: point %d already done; skipped\n", opt.point);
       return 0;
     }
-    if (!runPoints(sw, {opt.point})) return 130;
+    runPoints(sw, {opt.point});
+    if (gStopSignal) return 130;
     return pointIsDone(sw, sw.points[opt.point]) ? 0 : 1;
   }
 
@@ -219,7 +236,9 @@ int runSweep(const SweepOptions& opt) {
     if (!pointIsDone(sw, p)) todo.push_back(p.index);
   std::fprintf(stderr, "sweep: %zu points, %zu done, %zu to run, %d at once\n", sw.points.size(),
                sw.points.size() - todo.size(), todo.size(), opt.jobs);
-  if (!runPoints(sw, todo)) return 130;
+  const bool ran = runPoints(sw, todo);
+  if (gStopSignal) return 130;
+  if (!ran) return 2;
   return collect(sw) == 0 ? 0 : 1;
 }
 

@@ -178,6 +178,17 @@ TEST(Sweep, PointByPointThenCollect) {
   EXPECT_NE(readTextFile((out / "results.csv").string()).find("stale"), std::string::npos);
 }
 
+TEST(Sweep, SceneErrorStopsTheSweep) {
+  const fs::path scene = writeScene("tiny.toml", kTiny);
+  const fs::path out = kDir / "bad";
+  fs::remove_all(out);
+  const Result r = runBinary("sweep " + scene.string() + " --vary contact.restitution_normal=2,3,4 --out " + out.string());
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("contact.restitution_normal"), std::string::npos);
+  EXPECT_NE(r.output.find("no more points started"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "point_2"));
+}
+
 TEST(Sweep, KilledSweepResumesWithoutRedoingFinishedPoints) {
   const fs::path scene = writeScene("tiny.toml", kTiny);
   const fs::path out = kDir / "killed";
