@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   app::registerScenesCommand(root, exitCode);
   app::registerBenchCommand(root, exitCode);
   app::registerPivCommand(root, exitCode);
+  app::registerVerifyCommand(root, exitCode);
+  app::registerGuiCommand(root, exitCode);  // and the GUI when no subcommand is given
   app::registerSweepCommand(root, exitCode);
   try {
     root.parse(argc, argv);
@@ -28,9 +30,6 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vibrobed: error: %s\n", e.what());
     return 1;
-  }
-  if (root.get_subcommands().empty()) {
-    std::printf("%s", root.help().c_str());
   }
   return exitCode;
 }

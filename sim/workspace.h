@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/gas/gas_workspace.h"
 #include "sim/profile.h"
 #include "sim/vec3.h"
 
@@ -18,6 +19,8 @@ struct NeighborList {
   std::vector<int> threadBegin;       // owner ranges per thread, balanced on entries (nThreads + 1)
   long long builds = 0;
   bool valid = false;
+  double maxDisplacement2 = 0;         // [m^2] since the build, measured by the last integration
+  bool displacementFresh = false;      // maxDisplacement2 is up to date (else it is recomputed)
 };
 
 // Particles near a plane: candidate wall contacts, with their tangential history.
@@ -48,6 +51,7 @@ struct Workspace {
   bool forcesValid = false;                     // velocity Verlet: force holds F(t)
   double maxOverlapRatio = 0;                   // max delta / d of the last contact pass [-]
   Profile profile;
+  GasWorkspace gas;                             // gas solver scratch (empty when the gas is off)
 };
 
 }  // namespace vibrobed::sim
