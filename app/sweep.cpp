@@ -78,8 +78,10 @@ bool pointIsDone(const Sweep& sw, const SweepPoint& p) {
   const std::string summary = readTextFile(dir + "/summary.json"), point = readTextFile(dir + "/point.json");
   const auto status = jsonValue(summary, "status");
   if (!status || (*status != "completed" && *status != "unstable")) return false;
-  return jsonValue(point, "overrides") == joined(pointOverrides(sw.axes, p, sw.vibration, sw.opt.sets)) &&
-         jsonValue(point, "time") == timeText(sw.opt.time) && jsonValue(point, "scene") == sw.scenePath;
+  const std::string time = jsonValue(point, "time").value_or(""), want = timeText(sw.opt.time);
+  const bool sameTime = time == want || (isNumber(time) && isNumber(want) && std::stod(time) == std::stod(want));
+  return sameTime && jsonValue(point, "overrides") == joined(pointOverrides(sw.axes, p, sw.vibration, sw.opt.sets)) &&
+         jsonValue(point, "scene") == sw.scenePath;
 }
 
 void writePointJson(const Sweep& sw, const SweepPoint& p, const std::string& dir) {
