@@ -133,7 +133,7 @@ void writePhaseDiagram(const std::string& path, const std::vector<DiagramPoint>&
   int ly = kTop + 10;
   for (const auto& [label, text] : entries) {
     drawSymbol(c, kRight + 22, ly + 7, label);
-    render::drawText(c, kRight + 36, ly, text, kBlack, 2);
+    render::drawText(c, kRight + 40, ly, text, kBlack, 2);
     ly += 26;
   }
   render::writeRgbPng(path, c.image());
