@@ -16,7 +16,7 @@ namespace {
 
 std::string formatNumber(double v) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
+  std::snprintf(buf, sizeof buf, "%.12g", v);
   return buf;
 }
 
