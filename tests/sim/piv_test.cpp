@@ -188,7 +188,9 @@ struct V1Case {
 
 // Small (2-3 px) particle images are interpolated poorly, so window deformation adds error there
 // and the integer shift is checked; 8 px particles and beads are checked with deformation. At
-// N = 32 the 2-3 px case reaches 0.026 px against the 0.025 px target (known gap, asserted at 0.03).
+// N = 32 the 2-3 px case reaches 0.026 px against the 0.025 px target: a known gap. Here 0.03 is
+// only a regression guard; the VALIDATION.md target itself is asserted (and not yet met) in
+// PivLong.V1SmallParticlesAt32MeetTheTarget (label long).
 TEST(Piv, V1UniformSubpixelShifts) {
   const V1Case cases[] = {{Seeding::Small, 32, 0.025, WindowShift::Integer, 0.03},
                           {Seeding::Large, 32, 0.10, WindowShift::Deform, 0.10},
@@ -209,6 +211,12 @@ TEST(Piv, V1UniformSubpixelShifts) {
       EXPECT_LE(s.outlierFraction(), 0.01) << seedingName(c.seeding) << " N=" << c.window;
     }
   }
+}
+
+TEST(PivLong, V1SmallParticlesAt32MeetTheTarget) {
+  const ErrorStats s = uniformShiftErrors(Seeding::Small, options(32, 16, 2, WindowShift::Integer), 8, 256);
+  std::printf("[V1] small  N= 32 integer : rms %.4f px (VALIDATION.md target 0.025)\n", s.rms);
+  EXPECT_LE(s.rms, 0.025);
 }
 
 // the in-plane-loss correction matters: without it a single pass is pulled towards zero
