@@ -19,12 +19,18 @@ struct NeighborList {
   std::vector<int> threadBegin;       // owner ranges per thread, balanced on entries (nThreads + 1)
   long long builds = 0;
   bool valid = false;
-  double maxDisplacement2 = 0;         // [m^2] since the build, measured by the last integration
-  bool displacementFresh = false;      // maxDisplacement2 is up to date (else it is recomputed)
+  // displacements since the build, measured by the last integration: pairs only see relative
+  // motion, so the lists stay valid while every displacement is within skin/2 of the centre of
+  // their bounding box (a bed moving as a whole does not force rebuilds)
+  double pairDisplacement2 = 0;          // [m^2] bound on |d - c|^2 for all d = x - positionAtBuild (one c)
+  bool displacementFresh = false;        // pairDisplacement2 and walls.maxDisplacement2 are up to date
 };
 
 // Particles near a plane: candidate wall contacts, with their tangential history.
 struct WallList {
+  std::vector<Vec3> positionAtBuild;   // [m] (nParticles) walls are fixed: absolute displacement counts
+  double maxDisplacement2 = 0;         // [m^2] since the wall-list build, by the last integration
+  long long builds = 0;
   std::vector<std::int32_t> particle;  // (nEntries)
   std::vector<std::int32_t> plane;     // (nEntries)
   std::vector<Vec3> history;           // [m] (nEntries), empty when mu == 0

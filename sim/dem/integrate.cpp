@@ -1,11 +1,15 @@
 // Particle integration (thesis eqs. 2.15-2.17; velocity Verlet as an option). Glued particles
 // (invMass 0, velocity 0) stay where they are without a branch: fixed to the box, the frame we
-// integrate in. The largest displacement since the neighbor-list build is measured on the way.
+// integrate in. The displacements the neighbor-list criteria need are measured on the way.
 #include "sim/dem/integrate.h"
 
 #include <algorithm>
 
+#include "sim/dem/neighbor_list.h"
+
 namespace vibrobed::sim {
+
+#pragma omp declare reduction(bounds : DisplacementBounds : omp_out.merge(omp_in)) initializer(omp_priv = DisplacementBounds{})
 
 void integrateParticles(const Model& model, State& state, Workspace& work) {
   const double dt = model.particleTimeStep;
@@ -18,32 +22,32 @@ void integrateParticles(const Model& model, State& state, Workspace& work) {
   const double* im = state.invMass.data();
   const double* ii = state.invInertia.data();
   const Vec3* x0 = work.neighbors.positionAtBuild.data();
-  double m2 = 0;
-#pragma omp parallel for num_threads(work.nThreads) schedule(static) reduction(max : m2)
+  const Vec3* xw = work.walls.positionAtBuild.data();
+  DisplacementBounds b;
+#pragma omp parallel for num_threads(work.nThreads) schedule(static) reduction(bounds : b)
   for (int i = 0; i < n; ++i) {
     v[i] += (dt * im[i]) * f[i];  // eq. 2.15
     x[i] += dt * v[i];            // eq. 2.16
     w[i] += (dt * ii[i]) * t[i];  // eq. 2.17
-    m2 = std::max(m2, norm2(x[i] - x0[i]));
+    b.add(x[i] - x0[i], x[i] - xw[i]);
   }
-  work.neighbors.maxDisplacement2 = m2;
-  work.neighbors.displacementFresh = true;
+  storeDisplacementBounds(b, work);
 }
 
 void verletKickDrift(const Model& model, State& state, Workspace& work) {
   const double dt = model.particleTimeStep;
   const int n = state.nParticles;
   const Vec3* x0 = work.neighbors.positionAtBuild.data();
-  double m2 = 0;
-#pragma omp parallel for num_threads(work.nThreads) schedule(static) reduction(max : m2)
+  const Vec3* xw = work.walls.positionAtBuild.data();
+  DisplacementBounds b;
+#pragma omp parallel for num_threads(work.nThreads) schedule(static) reduction(bounds : b)
   for (int i = 0; i < n; ++i) {
     state.velocity[i] += (0.5 * dt * state.invMass[i]) * state.force[i];
     state.angularVelocity[i] += (0.5 * dt * state.invInertia[i]) * state.torque[i];
     state.position[i] += dt * state.velocity[i];
-    m2 = std::max(m2, norm2(state.position[i] - x0[i]));
+    b.add(state.position[i] - x0[i], state.position[i] - xw[i]);
   }
-  work.neighbors.maxDisplacement2 = m2;
-  work.neighbors.displacementFresh = true;
+  storeDisplacementBounds(b, work);
 }
 
 void verletKick(const Model& model, State& state, Workspace& work) {

@@ -206,7 +206,7 @@ std::vector<OldWall> collectWallHistory(const Workspace& work) {
 }
 
 // the merge that carries the tangential springs across rebuilds: both sides sorted by (owner, partner)
-void restoreHistory(Workspace& work, const std::vector<OldContact>& contacts, const std::vector<OldWall>& walls) {
+void restoreHistory(Workspace& work, const std::vector<OldContact>& contacts) {
   NeighborList& nl = work.neighbors;
   nl.history.assign(nl.partner.size(), Vec3{});
   for (const OldContact& c : contacts) {
@@ -214,6 +214,10 @@ void restoreHistory(Workspace& work, const std::vector<OldContact>& contacts, co
     const auto it = std::lower_bound(begin, end, c.partner);
     if (it != end && *it == c.partner) nl.history[it - nl.partner.begin()] = c.xi;
   }
+}
+
+// the same for the wall list, sorted by (particle, plane)
+void restoreWallHistory(Workspace& work, const std::vector<OldWall>& walls) {
   WallList& wl = work.walls;
   wl.history.assign(wl.particle.size(), Vec3{});
   size_t k = 0;
@@ -225,32 +229,62 @@ void restoreHistory(Workspace& work, const std::vector<OldContact>& contacts, co
 
 }  // namespace
 
-double maxDisplacementSinceBuild(const State& state, const Workspace& work) {
-  const std::vector<Vec3>& ref = work.neighbors.positionAtBuild;
-  double m2 = 0;
-  for (int i = 0; i < state.nParticles; ++i) m2 = std::max(m2, norm2(state.position[i] - ref[i]));
-  return std::sqrt(m2);
+void storeDisplacementBounds(const DisplacementBounds& b, Workspace& work) {
+  work.neighbors.pairDisplacement2 = std::min(b.pair2, 0.25 * norm2(b.hi - b.lo));
+  work.walls.maxDisplacement2 = b.wall2;
+  work.neighbors.displacementFresh = true;
 }
+
+namespace {
+
+DisplacementBounds measureDisplacements(const State& state, const Workspace& work) {
+  DisplacementBounds b;
+  for (int i = 0; i < state.nParticles; ++i)
+    b.add(state.position[i] - work.neighbors.positionAtBuild[i], state.position[i] - work.walls.positionAtBuild[i]);
+  return b;
+}
+
+}  // namespace
 
 bool updateNeighborList(const Model& model, State& state, Workspace& work, bool force) {
   NeighborList& nl = work.neighbors;
   const double half = 0.5 * model.neighborSkin;
-  const bool fresh = nl.displacementFresh;
+  const bool known = nl.valid && static_cast<int>(nl.positionAtBuild.size()) == state.nParticles &&
+                     static_cast<int>(work.walls.positionAtBuild.size()) == state.nParticles;
+  if (!force && known) {
+    if (!nl.displacementFresh) storeDisplacementBounds(measureDisplacements(state, work), work);
+    nl.displacementFresh = false;
+    if (nl.pairDisplacement2 <= half * half) {
+      if (work.walls.maxDisplacement2 <= half * half) return false;
+      // only the wall list is stale (the bed moved as a whole): rebuild it alone, keeping its springs
+      std::vector<OldWall> walls = model.tangentialHistory ? collectWallHistory(work) : std::vector<OldWall>{};
+      buildWalls(model, state, work);
+      if (model.tangentialHistory) restoreWallHistory(work, walls);
+      else work.walls.history.clear();
+      work.walls.positionAtBuild = state.position;
+      ++work.walls.builds;
+      return false;
+    }
+  }
   nl.displacementFresh = false;
-  if (!force && nl.valid && static_cast<int>(nl.positionAtBuild.size()) == state.nParticles &&
-      (fresh ? nl.maxDisplacement2 : std::pow(maxDisplacementSinceBuild(state, work), 2)) <= half * half)
-    return false;
   std::vector<OldContact> contacts = model.tangentialHistory ? collectHistory(work) : std::vector<OldContact>{};
   std::vector<OldWall> walls = model.tangentialHistory ? collectWallHistory(work) : std::vector<OldWall>{};
   buildCells(model, state, work);
   if (model.sortEveryRebuilds > 0 && nl.builds % model.sortEveryRebuilds == 0) sortByCell(state, work, contacts, walls);
   buildPairs(model, state, work);
   buildWalls(model, state, work);
-  if (model.tangentialHistory) restoreHistory(work, contacts, walls);
-  else nl.history.clear(), work.walls.history.clear();
+  if (model.tangentialHistory) {
+    restoreHistory(work, contacts);
+    restoreWallHistory(work, walls);
+  } else {
+    nl.history.clear();
+    work.walls.history.clear();
+  }
   nl.positionAtBuild = state.position;
+  work.walls.positionAtBuild = state.position;
   nl.valid = true;
   ++nl.builds;
+  ++work.walls.builds;
   return true;
 }
 
