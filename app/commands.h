@@ -13,5 +13,6 @@ void registerPivCommand(CLI::App& root, int& exitCode);      // app/piv_run.cpp
 void registerVerifyCommand(CLI::App& root, int& exitCode);   // app/verify.cpp
 // `vibrobed gui [SCENE]`; also sets the root callback so `vibrobed` alone opens the GUI.
 void registerGuiCommand(CLI::App& root, int& exitCode);      // app/gui_app.cpp
+void registerSweepCommand(CLI::App& root, int& exitCode);    // app/sweep.cpp
 
 }  // namespace vibrobed::app

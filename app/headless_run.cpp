@@ -9,11 +9,13 @@
 #include <filesystem>
 
 #include "app/commands.h"
+#include "app/run_analysis.h"
 #include "app/run_output.h"
 #include "app/scene_files.h"
 #include "sim/analysis/bed_stats.h"
 #include "sim/check.h"
 #include "sim/errors.h"
+#include "sim/gas/flow_solver.h"
 #include "sim/step.h"
 
 namespace vibrobed::app {
@@ -44,6 +46,7 @@ int runHeadless(const RunOptions& opt) {
   sim::Workspace work;
   sim::prepareWorkspace(model, state, work, opt.threads);
   StatsWriter stats(out + "/stats.csv", model);
+  RunAnalysis analysis(model);
   std::fprintf(stderr, "vibrobed run %s: %d particles, dt = %.4g s (K_N = %.3g), %d sub-steps per DT, %s\n",
                model.name.c_str(), state.nParticles, model.particleTimeStep, model.stepsPerContact,
                model.particleStepsPerGasStep, model.gas.enabled ? "gas on" : "vacuum (no gas stages)");
@@ -56,15 +59,18 @@ int runHeadless(const RunOptions& opt) {
   int exitCode = 0;
   const double eps = 0.5 * model.particleTimeStep;
   FrameOutput frames(opt.frames, model, std::max(0.0, state.time), out);  // no GL unless frames are asked for
+  PivOutput piv(opt.piv, model, std::max(0.0, state.time), out);  // no GL unless --piv
   try {
     while (state.time < model.endTime - eps) {
       if (frames.wantsFrameAt(state.time)) frames.capture(model, state);
+      if (piv.wantsCaptureAt(state.time)) piv.capture(model, state);
       if (state.time >= nextOutput - eps) {
         sim::checkState(model, state, work);  // nothing unchecked reaches a file
         stats.writeRow(model, state, work);
         nextOutput += model.outputInterval;
       }
       sim::step(model, state, work);
+      analysis.afterStep(model, state);
       if (!opt.quiet && wall() > nextProgress) {
         progress(state.time, model.endTime, wall(), false);
         nextProgress = wall() + 1.0;
@@ -73,6 +79,8 @@ int runHeadless(const RunOptions& opt) {
     sim::checkState(model, state, work);
     stats.writeRow(model, state, work);
     if (frames.wantsFrameAt(state.time)) frames.capture(model, state);
+    if (piv.wantsCaptureAt(state.time)) piv.capture(model, state);
+    piv.finish(model);
   } catch (const sim::Instability& e) {
     status = "unstable";
     diagnosis = e.what();
@@ -99,9 +107,19 @@ int runHeadless(const RunOptions& opt) {
   summary.add("wall_time", seconds);
   summary.add("particle_steps_per_s", seconds > 0 ? particleSteps / seconds : 0.0);
   summary.add("neighbor_rebuilds", static_cast<long long>(work.neighbors.builds));
+  summary.add("gas", model.gas.enabled);
+  if (model.gas.enabled) {
+    const sim::GasStats g = sim::gasStats(model, state, work);
+    summary.add("gas_cells", model.gas.nCells());
+    summary.add("gas_steps", static_cast<long long>(p.gasSteps));
+    summary.add("gas_cells_per_s", p.gas > 0 ? static_cast<double>(model.gas.nCells()) * p.gasSteps / p.gas : 0.0);
+    summary.add("gas_mass_change", g.relativeMassChange);
+    summary.add("gas_and_coupling_fraction", p.total > 0 ? (p.gas + p.voidFraction + p.drag) / p.total : 0.0);
+  }
   summary.add("stats_rows", stats.rows());
   const sim::BedStats b = sim::computeBedStats(model, state);
   summary.add("final_h_rel", b.hRel);
+  if (status == "completed") analysis.write(model, state, out, summary);  // profile.csv, cycle.csv
   std::string profile = "{";
   const std::pair<const char*, double> stages[] = {
       {"neighbor_list", p.neighborList}, {"body_forces", p.bodyForces}, {"contacts", p.contacts}, {"walls", p.walls},
@@ -126,6 +144,7 @@ void registerRunCommand(CLI::App& root, int& exitCode) {
   cmd->add_option("--threads", opt->threads, "OpenMP threads")->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
   addFrameOptions(*cmd, opt->frames);
+  addPivRunOptions(*cmd, opt->piv);
   cmd->callback([opt, &exitCode]() { exitCode = runHeadless(*opt); });
 }
 

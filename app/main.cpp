@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app::registerPivCommand(root, exitCode);
   app::registerVerifyCommand(root, exitCode);
   app::registerGuiCommand(root, exitCode);  // and the GUI when no subcommand is given
+  app::registerSweepCommand(root, exitCode);
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
