@@ -498,8 +498,8 @@ boundary.top = "pressure"
   r.details.push_back(fmt("u_mf (eq. 2.12) %.3f m/s at eps = 0.43", umf(0.43)) + fmt(", %.3f at 0.45", umf(0.45)) +
                       fmt("; mean eps of the lowest cells %.3f", sumEps0 / n));
   r.details.push_back(fmt("support of the bed [Pa]: gas %.2f", dp) + fmt(" + distributor contacts %.2f", floor) +
-                      fmt(" + side walls %.2f", walls) + fmt(" + particle momentum change %.2f", inertia) +
-                      fmt(" = %.2f", dp + floor + walls + inertia) + fmt(" (target %.2f)", target));
+                      fmt(" + side walls %.2f", walls) + fmt(" - particle momentum gain rate %.2f", inertia) +
+                      fmt(" = %.2f", dp + floor + walls - inertia) + fmt(" (target %.2f)", target));
   r.details.push_back(fmt("highest particle %.2f mm", 1e3 * bedTop) + fmt(" (pressure layer at %.1f mm)", 1e3 * (ka + 0.5) * g.h[2]));
   const GasStats st = gasStats(c.model, s, work);
   r.details.push_back(fmt("gas mass change %.2e", st.relativeMassChange) + " (inflow/outflow: not conserved)" +
