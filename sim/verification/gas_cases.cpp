@@ -395,14 +395,16 @@ CaseResult verifyHeldSuspension(const std::string& name, double diameter, double
 // 4.5, 2.6 Pa for 3, 2, 1 mm cells with 1,000 particles, the same at twice the width), which is
 // 2.6 % of a 12-layer bed on 2 mm cells but under 1 % of a 24-layer bed on 1.5 mm cells; and
 // the slugging of this narrow bed (pressure drop swinging by +-20 % over ~0.3 s) needs seconds
-// of averaging after a start-up of ~1 s (docs/verification.md).
-const FluidizedBedCase kFluidizedBed{"P3", 2000, 0.98, 2.5, 1.5, 0.1, 60e-3, 40};
-const FluidizedBedCase kFluidizedBedLong{"P3-deep", 4000, 0.98, 6.0, 5.0, 0.1, 100e-3, 66};
+// of averaging after a start-up of 0.5 s (docs/verification.md).
+const FluidizedBedCase kFluidizedBed{"P3", 2000, 0.98, 3.0, 2.5, 0.1, 75e-3, 50, 1};
+const FluidizedBedCase kFluidizedBedLong{"P3-long", 2000, 0.98, 8.5, 8.0, 0.1, 75e-3, 75, 1};
 
 CaseResult verifyFluidizedBed(const FluidizedBedCase& bed) {
   // glass d = 1 mm (thesis ch. 5 parameters), pseudo-2D box, gas distributor at the bottom
   char scene[1024];
-  std::snprintf(scene, sizeof scene, R"([box]
+  std::snprintf(scene, sizeof scene, R"([scene]
+seed = %d
+[box]
 size = [15e-3, 5e-3, %.17g]
 [[species]]
 name = "glass"
@@ -423,7 +425,7 @@ time_step = 2.5e-5
 boundary.bottom = "inflow"
 boundary.bottom_velocity = %.17g
 boundary.top = "pressure"
-)", bed.boxHeight, bed.count, bed.friction, bed.friction, bed.cellsZ, bed.inflow);
+)", bed.seed, bed.boxHeight, bed.count, bed.friction, bed.friction, bed.cellsZ, bed.inflow);
   Compiled c = compileScene(parseScene(scene, "P3.toml"));
   Workspace work;
   prepareWorkspace(c.model, c.state, work, 1);
@@ -483,7 +485,7 @@ boundary.top = "pressure"
   r.details.push_back(std::to_string(s.nParticles) + fmt(" glass d = 1 mm, inflow %.3f m/s", bed.inflow) +
                       fmt(", 5 x 1 x %g cells", bed.cellsZ) + fmt(" (%.1f mm high)", 1e3 * g.h[2]) +
                       fmt(", averaged over the last %g s", bed.average) + fmt(" of %g s", bed.seconds) +
-                      fmt(" (%lld samples)", samples) + fmt(", rel error %.3e", err));
+                      " (" + std::to_string(samples) + " samples)" + fmt(", rel error %.3e", err));
   // u_mf of eq. 2.12 at the settled bed's void fraction (0.43 in this box, from a run without inflow)
   auto umf = [&](double eps) {
     const double R = 0.5e-3, mu = c.model.gas.viscosity, rho = s.gas.density[g.cell(0, 0, ka)];

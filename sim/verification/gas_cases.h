@@ -39,10 +39,11 @@ struct FluidizedBedCase {
   double friction = 0.1;    // particle-particle and particle-wall [-]
   double boxHeight = 0;     // [m]
   int cellsZ = 0;           // gas cells along z [-]
+  int seed = 1;             // packing seed [-]
 };
 CaseResult verifyFluidizedBed(const FluidizedBedCase& bed);
 extern const FluidizedBedCase kFluidizedBed;      // `vibrobed verify P3` and the default suite
-extern const FluidizedBedCase kFluidizedBedLong;  // a deeper bed, longer average (FluidizedBedLong)
+extern const FluidizedBedCase kFluidizedBedLong;  // 1 mm cells, 8 s averaged (DragLong)
 // P3 without contacts: a bed with held positions in an upward flow, its bottom `bedBottomCells`
 // cells above the distributor (0: resting on it); pressure drop = weight / area + gas terms
 CaseResult verifyHeldSuspension(const std::string& name, double diameter, double seconds, double bedBottomCells);

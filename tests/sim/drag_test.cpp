@@ -156,14 +156,15 @@ TEST(Drag, StiffCouplingStaysStable) {
 
 // VALIDATION.md P3 through compileScene + step(): 2,000 glass spheres d = 1 mm at 0.98 m/s;
 // the time-averaged pressure drop from the distributor to above the bed is the bed weight per
-// area (minus buoyancy, plus the gas column and momentum flux) within 1 % (about 60 s on one core)
+// area (minus buoyancy, plus the gas column and momentum flux) within 1 % (about 65 s on one core)
 TEST(Drag, FluidizedBedPressureDropCarriesTheBedWeight) {
   const CaseResult r = verifyFluidizedBed(kFluidizedBed);
   report(r);
   EXPECT_TRUE(r.pass);
 }
 
-TEST(DragLong, FluidizedBedDeep) {
+// the same bed on 1 mm cells, averaged over 8 s
+TEST(DragLong, FluidizedBedFineGridLongAverage) {
   const CaseResult r = verifyFluidizedBed(kFluidizedBedLong);
   report(r);
   EXPECT_TRUE(r.pass);
