@@ -13,12 +13,6 @@ namespace vibrobed::sim {
 
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 void check(bool ok, const std::string& key, const std::string& allowed, const std::string& message) {
   if (!ok) throw SceneError("", key, 0, allowed, message);
 }
@@ -52,7 +46,7 @@ void applyControls(const Controls& c, Model& model, State& state) {
   check(std::isfinite(c.frequency) && c.frequency >= 0 && c.frequency <= 1e4, "vibration.frequency", "[0, 1e4] Hz",
         "frequency out of range");
   check(std::isfinite(c.amplitude) && c.amplitude >= 0 && 2 * c.amplitude <= model.box.size.z, "vibration.amplitude",
-        "[0, " + fmt(model.box.size.z / 2) + "] m", "the plate stroke 2A must fit in the box");
+        "[0, " + formatNumber(model.box.size.z / 2) + "] m", "the plate stroke 2A must fit in the box");
   check(c.friction >= 0 && c.friction <= 1000, "contact.friction", "[0, 1000]", "friction out of range");
   check(c.wallFriction >= 0 && c.wallFriction <= 1000, "contact.wall_friction", "[0, 1000]", "friction out of range");
   check(c.restitution > 0 && c.restitution <= 1, "contact.restitution_normal", "(0, 1]", "restitution out of range");
@@ -91,7 +85,7 @@ void applyControls(const Controls& c, Model& model, State& state) {
       next.gas.initialPressure = c.gasPressure;
     } else {
       // a vacuum scene gets the default grid of a [gas] table (docs/scenes.md)
-      const Scene air = parseScene("[gas]\npressure = " + fmt(c.gasPressure) + "\n", "controls");
+      const Scene air = parseScene("[gas]\npressure = " + formatNumber(c.gasPressure) + "\n", "controls");
       SceneReader reader(air);
       compileGas(reader, next);
     }

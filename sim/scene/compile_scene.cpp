@@ -14,12 +14,6 @@ namespace vibrobed::sim {
 
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 // -2 ln e / sqrt(pi^2 + ln^2 e), the damping factor of eqs. 2.7-2.8 (-> 2 for e -> 0)
 double dampingFactor(double e) {
   if (e <= 0) return 2.0;
@@ -224,8 +218,8 @@ void finalizeTimeStep(Model& m, double requested, const std::string& key) {
   const double limit = shortestContactTime(m, true) / kMinStepsPerContact;
   if (dt > limit) {
     if (requested > 0)
-      throw SceneError("", key, 0, "<= " + fmt(limit) + " s",
-                       "time step " + fmt(dt) + " s gives fewer than 5 steps per contact for the lightest pair");
+      throw SceneError("", key, 0, "<= " + formatNumber(limit) + " s",
+                       "time step " + formatNumber(dt) + " s gives fewer than 5 steps per contact for the lightest pair");
     dt = limit;
   }
   // fit a whole number of particle steps into each gas step DT (fig. 2.13)
@@ -282,7 +276,7 @@ Compiled compileScene(const Scene& scene) {
   r.checkAllKeysUsed();
 
   if (m.vibration.amplitude > 0 && 2 * m.vibration.amplitude > m.box.size.z)
-    throw r.error("vibration.amplitude", "<= " + fmt(m.box.size.z / 2) + " m", "the plate stroke 2A is larger than the box");
+    throw r.error("vibration.amplitude", "<= " + formatNumber(m.box.size.z / 2) + " m", "the plate stroke 2A is larger than the box");
   try {
     finalizeTimeStep(m, requestedDt, "time.particle_step");
   } catch (const SceneError& e) {
@@ -300,7 +294,7 @@ Compiled compileScene(const Scene& scene) {
     for (const Species& s : m.species) total += s.count;
     throw r.error("species", "fewer particles or a taller box",
                   std::to_string(failed) + " of " + std::to_string(total) + " particles do not fit in the box (" +
-                      fmt(m.box.size.x) + " x " + fmt(m.box.size.y) + " x " + fmt(m.box.size.z) + " m)");
+                      formatNumber(m.box.size.x) + " x " + formatNumber(m.box.size.y) + " x " + formatNumber(m.box.size.z) + " m)");
   }
   // the run starts settling at t = -settle_time; the vibration starts at vibration.start_time >= 0
   m.vibration.startTime = vibStart;

@@ -7,13 +7,13 @@
 
 namespace vibrobed::sim {
 
-namespace {
-
 std::string formatNumber(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
 }
+
+namespace {
 
 // splits "a.b[2].c" into the toml++ path and the parent path / leaf name
 void splitKey(const std::string& key, std::string& parent, std::string& leaf) {

@@ -24,6 +24,9 @@ Scene loadScene(const std::string& path);
 // Applies "key=value" (value in TOML syntax; bare words are taken as strings). Creates tables.
 void applyOverride(Scene& scene, const std::string& assignment);
 
+// A number as error messages print it (shortest %g form).
+std::string formatNumber(double v);
+
 // A closed or open interval for numeric keys, printed in errors as e.g. "(0, 1e4] Hz".
 struct Range {
   double lo = -1e300, hi = 1e300;
