@@ -41,7 +41,7 @@ void computeForces(const Model& model, State& state, Workspace& work, Clock::tim
   Profile& prof = work.profile;
   if (updateNeighborList(model, state, work)) ++prof.rebuilds;
   prof.neighborList += since(t0);
-  clearForcesAddBody(model, state);
+  clearForcesAddBody(model, state, work);
   prof.bodyForces += since(t0);
   addContactForces(model, state, work);
   prof.contacts += since(t0);

@@ -15,6 +15,7 @@ struct NeighborList {
   std::vector<std::int32_t> start;    // (nParticles + 1) offsets into partner
   std::vector<std::int32_t> partner;  // (nEntries) j
   std::vector<Vec3> history;          // tangential spring xi [m] (nEntries), empty when mu == 0
+  std::vector<double> sqrtReducedMass;  // sqrt(m_eff) [sqrt(kg)] (nEntries), eq. 2.9, set at build
   std::vector<Vec3> positionAtBuild;  // [m] (nParticles) for the half-skin rebuild criterion
   std::vector<int> threadBegin;       // owner ranges per thread, balanced on entries (nThreads + 1)
   long long builds = 0;
@@ -33,6 +34,7 @@ struct WallList {
   long long builds = 0;
   std::vector<std::int32_t> particle;  // (nEntries)
   std::vector<std::int32_t> plane;     // (nEntries)
+  std::vector<double> sqrtMass;        // sqrt(m) [sqrt(kg)] (nEntries): m_eff of a wall contact, eq. 2.10
   std::vector<Vec3> history;           // [m] (nEntries), empty when mu == 0
 };
 

@@ -14,11 +14,11 @@ struct ContactResult {
 };
 
 // n: unit normal from a to b (eq. 2.3); overlap delta_n > 0; vRel: velocity of a's contact point
-// relative to b's; meff: reduced mass (eq. 2.9; m_a for walls, eq. 2.10). xi: tangential spring
+// relative to b's; sqrtMeff: square root of the reduced mass (eq. 2.9; m_a for walls, eq. 2.10),
+// looked up from the neighbor list, which computes it once per pair. xi: tangential spring
 // (history), updated in place when `history` is true. Torque on a is cross(R_a n, force).
-inline ContactResult contactLaw(const PairParameters& p, const Vec3& n, double overlap, const Vec3& vRel, double meff,
-                                Vec3& xi, double dt, bool history) {
-  const double sqrtM = std::sqrt(meff);
+inline ContactResult contactLaw(const PairParameters& p, const Vec3& n, double overlap, const Vec3& vRel,
+                                double sqrtM, Vec3& xi, double dt, bool history) {
   const double vn = dot(vRel, n);
   // eq. 2.2: F_n = -k_n delta e_n - eta_n v_n, eta_n = c_n sqrt(m_eff) (eq. 2.7)
   const double fnScalar = -p.normalStiffness * overlap - p.normalDamping * sqrtM * vn;
@@ -26,12 +26,13 @@ inline ContactResult contactLaw(const PairParameters& p, const Vec3& n, double o
   const double fnMag = std::fabs(fnScalar);
   if (!history) return {fn, fnMag};
   const Vec3 vt = vRel - vn * n;
-  // keep the spring in the tangent plane (it turns with the contact, length kept), then stretch it
-  const double xi2 = norm2(xi);
-  if (xi2 > 0) {
-    xi -= dot(xi, n) * n;
+  // keep the spring in the tangent plane (it turns with the contact, length kept to second order in
+  // the small turn per step: |xi|/|xi_proj| = 1 + (xi.n)^2 / (2 |xi_proj|^2) + ...), then stretch it
+  const double xn = dot(xi, n);
+  if (xn != 0) {
+    xi -= xn * n;
     const double proj2 = norm2(xi);
-    if (proj2 > 0) xi *= std::sqrt(xi2 / proj2);
+    if (proj2 > 0) xi *= 1.0 + 0.5 * xn * xn / proj2;
   }
   xi += dt * vt;
   // eq. 2.4: F_t = -k_t xi - eta_t v_t; eq. 2.5: capped at mu |F_n| (sliding)

@@ -10,10 +10,13 @@
 
 namespace vibrobed::sim {
 
-void clearForcesAddBody(const Model& model, State& state) {
+void clearForcesAddBody(const Model& model, State& state, const Workspace& work) {
   const BoxMotion box = boxMotionAt(model.vibration, state.time);
   const Vec3 g = model.gravity - Vec3{0, 0, box.a};  // box frame: g - a_box(t)
   const int n = state.nParticles;
+  // the same static partition as the contact reduction and the integration: each thread keeps
+  // its particles' cache lines
+#pragma omp parallel for num_threads(work.nThreads) schedule(static)
   for (int i = 0; i < n; ++i) {
     const double im = state.invMass[i];
     state.force[i] = im > 0 ? (1.0 / im) * g : Vec3{};
@@ -30,9 +33,9 @@ double contactLoop(const Model& model, State& state, Workspace& work, int t, Vec
   const Vec3* vel = state.velocity.data();
   const Vec3* omega = state.angularVelocity.data();
   const double* rad = state.radius.data();
-  const double* invM = state.invMass.data();
   const std::int32_t* sp = state.species.data();
   const std::int32_t* partner = nl.partner.data();
+  const double* sqrtMeff = nl.sqrtReducedMass.data();
   Vec3* hist = kHistory ? work.neighbors.history.data() : nullptr;
   const double dt = model.particleTimeStep;
   const int nS = model.nSpecies;
@@ -56,9 +59,8 @@ double contactLoop(const Model& model, State& state, Workspace& work, int t, Vec
       maxRatio = std::max(maxRatio, overlap / (2 * std::min(ri, rad[j])));
       // contact-point velocity of i relative to j
       const Vec3 vRel = vel[i] - vel[j] + cross(ri * omega[i] + rad[j] * omega[j], n);
-      const double meff = 1.0 / (invM[i] + invM[j]);  // eq. 2.9 (glued: infinite mass)
       Vec3 dummy{};
-      const ContactResult c = contactLaw(model.pairs[sp[i] * nS + sp[j]], n, overlap, vRel, meff,
+      const ContactResult c = contactLaw(model.pairs[sp[i] * nS + sp[j]], n, overlap, vRel, sqrtMeff[k],
                                          kHistory ? hist[k] : dummy, dt, kHistory);
       fi += c.force;
       force[j] -= c.force;
@@ -139,8 +141,8 @@ void addWallForces(const Model& model, State& state, Workspace& work) {
     const double overlap = ri - gap;
     maxRatio = std::max(maxRatio, overlap / (2 * ri));
     const Vec3 vRel = state.velocity[i] + cross(ri * state.angularVelocity[i], n);
-    const ContactResult c = contactLaw(model.wallPairs[state.species[i]], n, overlap, vRel, 1.0 / state.invMass[i], xi,
-                                       dt, history);
+    const ContactResult c = contactLaw(model.wallPairs[state.species[i]], n, overlap, vRel, wl.sqrtMass[k], xi, dt,
+                                       history);
     state.force[i] += c.force;
     work.planeForce[wl.plane[k]] -= c.force;
     if (history) state.torque[i] += ri * cross(n, c.force);

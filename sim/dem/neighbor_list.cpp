@@ -156,6 +156,12 @@ void buildPairs(const Model& model, const State& state, Workspace& work) {
     nl.partner.insert(nl.partner.end(), threadPartners[t].begin(), threadPartners[t].end());
   }
   for (int i = 0; i < n; ++i) nl.start[i + 1] += nl.start[i];
+  // sqrt(m_eff) per pair, eq. 2.9 (glued partners have infinite mass): the kernel only looks it up
+  nl.sqrtReducedMass.resize(nl.partner.size());
+#pragma omp parallel for num_threads(nThreads) schedule(static)
+  for (int i = 0; i < n; ++i)
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k)
+      nl.sqrtReducedMass[k] = std::sqrt(1.0 / (state.invMass[i] + state.invMass[nl.partner[k]]));
   // owner ranges per thread balanced on entries (the contact loop's static partition)
   nl.threadBegin.assign(nThreads + 1, n);
   nl.threadBegin[0] = 0;
@@ -172,6 +178,7 @@ void buildWalls(const Model& model, const State& state, Workspace& work) {
   WallList& wl = work.walls;
   wl.particle.clear();
   wl.plane.clear();
+  wl.sqrtMass.clear();
   for (int i = 0; i < state.nParticles; ++i) {
     if (state.invMass[i] == 0) continue;
     for (int p = 0; p < static_cast<int>(model.planes.size()); ++p) {
@@ -179,6 +186,7 @@ void buildWalls(const Model& model, const State& state, Workspace& work) {
       if (dot(pl.normal, state.position[i]) - pl.offset < state.radius[i] + model.neighborSkin) {
         wl.particle.push_back(i);
         wl.plane.push_back(p);
+        wl.sqrtMass.push_back(std::sqrt(1.0 / state.invMass[i]));
       }
     }
   }
