@@ -2,6 +2,8 @@
 #include "app/frame_output.h"
 
 #include <gtest/gtest.h>
+
+#include "support/temp_folders.h"
 #include <unistd.h>
 
 #include <array>
@@ -16,18 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// folders made by this test process, removed at exit when every test passed (kept for diagnosis otherwise)
-struct TempFolders {
-  std::vector<fs::path> paths;
-  ~TempFolders() {
-    if (::testing::UnitTest::GetInstance()->Passed())
-      for (const fs::path& p : paths) fs::remove_all(p);
-  }
-};
-TempFolders& tempFolders() {
-  static TempFolders folders;
-  return folders;
-}
+using vibrobed::test::tempFolders;
 
 struct SmallRun {
   sim::Model model;

@@ -1,6 +1,8 @@
 // Tests app/gui_app.cpp end to end: the GUI under Xvfb with a script (slider, step, screenshot),
 // and the headless demo it falls back to without a display.
 #include <gtest/gtest.h>
+
+#include "support/temp_folders.h"
 #include <unistd.h>
 
 #include <stb/stb_image.h>
@@ -16,18 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// folders made by this test process, removed at exit when every test passed (kept for diagnosis otherwise)
-struct TempFolders {
-  std::vector<fs::path> paths;
-  ~TempFolders() {
-    if (::testing::UnitTest::GetInstance()->Passed())
-      for (const fs::path& p : paths) fs::remove_all(p);
-  }
-};
-TempFolders& tempFolders() {
-  static TempFolders folders;
-  return folders;
-}
+using vibrobed::test::tempFolders;
 
 // 400 particles in a thin box; bronze is pure red so the screenshot check cannot mistake the UI for it
 constexpr const char* kScene = R"toml(

@@ -1,6 +1,8 @@
 // Tests the frame options of `vibrobed run` (app/headless_run.cpp + app/frame_output.cpp): a
 // 60-frame movie of the default scene, checked with ffprobe, and a clear error without ffmpeg.
 #include <gtest/gtest.h>
+
+#include "support/temp_folders.h"
 #include <unistd.h>
 
 #include <array>
@@ -17,18 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// folders made by this test process, removed at exit when every test passed (kept for diagnosis otherwise)
-struct TempFolders {
-  std::vector<fs::path> paths;
-  ~TempFolders() {
-    if (::testing::UnitTest::GetInstance()->Passed())
-      for (const fs::path& p : paths) fs::remove_all(p);
-  }
-};
-TempFolders& tempFolders() {
-  static TempFolders folders;
-  return folders;
-}
+using vibrobed::test::tempFolders;
 
 std::string shell(const std::string& command) {
   std::array<char, 256> buffer{};

@@ -2,6 +2,8 @@
 // §5: image-based vs particle-average front-layer field in the bed interior) on a small pseudo-2D
 // bed of glass spheres with rough side walls, and a clear error for a run too short for the cycles.
 #include <gtest/gtest.h>
+
+#include "support/temp_folders.h"
 #include <unistd.h>
 
 #include <chrono>
@@ -45,17 +47,7 @@ settle_time = 0.15
 interval = 0.05
 )";
 
-struct TempFolders {
-  std::vector<fs::path> paths;
-  ~TempFolders() {
-    if (::testing::UnitTest::GetInstance()->Passed())
-      for (const fs::path& p : paths) fs::remove_all(p);
-  }
-};
-TempFolders& tempFolders() {
-  static TempFolders folders;
-  return folders;
-}
+using vibrobed::test::tempFolders;
 
 fs::path freshDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("vibrobed_piv_output_" + name + "_" + std::to_string(::getpid()));
