@@ -2,8 +2,7 @@
 file(GLOB_RECURSE SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(vibrobed_sim STATIC ${SIM_SOURCES})
 target_include_directories(vibrobed_sim PUBLIC ${CMAKE_SOURCE_DIR})
-# -march=native: test.sh / run.sh always build on the machine that runs the binary
-target_compile_options(vibrobed_sim PRIVATE -march=native -fno-math-errno)
+target_compile_options(vibrobed_sim PRIVATE -march=x86-64-v2 -fno-math-errno)
 target_link_libraries(vibrobed_sim PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen tomlplusplus::tomlplusplus)
 target_compile_definitions(vibrobed_sim PUBLIC VIBROBED_VERSION="${PROJECT_VERSION}"
                            VIBROBED_ASSETS_DIR="${VIBROBED_ASSETS_DIR}")

@@ -57,9 +57,9 @@ Vec3 contactVelocity(const sim::State& s, int a, int b, const Vec3& n, bool wall
   return s.velocity[a] - s.velocity[b] + sim::cross(s.radius[a] * s.angularVelocity[a] + s.radius[b] * s.angularVelocity[b], n);
 }
 
-Impact impact(double kn, const char* integrator, double vn, double vt, double et, double mu, bool wall) {
+Impact impact(double kn, const char* integrator, double vn, double vt, double et, double mu, bool wall, double gapFraction = 0.2) {
   sim::Compiled c = test::compileInline(pairScene(kn, integrator, et, mu, wall));
-  const double gap = 0.2 * kR;
+  const double gap = gapFraction * kR;  // sets where inside a step the contact begins
   int a, b = -1;
   const Vec3 n = wall ? Vec3{0, 0, -1} : Vec3{1, 0, 0};  // from a to b
   if (wall) {
@@ -179,3 +179,4 @@ TEST(ContactLaw, KtFromEquation218) {
   std::printf("k_t for k_n = 20, e_n = 0.97, e_t = 0.33: %.4f N/m (thesis 6.425)\n", ref.tangentialStiffness);
   EXPECT_NEAR(ref.tangentialStiffness, 6.425, 5e-3);
 }
+
