@@ -138,7 +138,7 @@ void reportPoint(const Sweep& sw, const SweepPoint& p, double seconds) {
 
 // Runs the given points, at most --jobs at once. A scene error (exit code 2: a bad key or value
 // in the grid) stops launching more. Returns false when stopped by a signal or a scene error.
-bool runPoints(const Sweep& sw, const std::vector<int>& todo) {
+bool runPoints(const Sweep& sw, const std::vector<int>& pending) {
   using Clock = std::chrono::steady_clock;
   struct sigaction act {};
   act.sa_handler = onStopSignal;  // no SA_RESTART: waitpid returns on a signal
@@ -147,9 +147,9 @@ bool runPoints(const Sweep& sw, const std::vector<int>& todo) {
   std::map<pid_t, std::pair<int, Clock::time_point>> running;
   size_t next = 0;
   bool sceneError = false;
-  while ((next < todo.size() || !running.empty()) && !gStopSignal) {
-    while (next < todo.size() && int(running.size()) < sw.opt.jobs && !gStopSignal && !sceneError) {
-      const int k = todo[next++];
+  while ((next < pending.size() || !running.empty()) && !gStopSignal) {
+    while (next < pending.size() && int(running.size()) < sw.opt.jobs && !gStopSignal && !sceneError) {
+      const int k = pending[next++];
       running[launchPoint(sw, sw.points[k])] = {k, Clock::now()};
     }
     if (running.empty()) break;  // a scene error stopped the launches
@@ -233,12 +233,12 @@ int runSweep(const SweepOptions& opt) {
     return pointIsDone(sw, sw.points[opt.point]) ? 0 : 1;
   }
 
-  std::vector<int> todo;
+  std::vector<int> pending;
   for (const SweepPoint& p : sw.points)
-    if (!pointIsDone(sw, p)) todo.push_back(p.index);
+    if (!pointIsDone(sw, p)) pending.push_back(p.index);
   std::fprintf(stderr, "sweep: %zu points, %zu done, %zu to run, %d at once\n", sw.points.size(),
-               sw.points.size() - todo.size(), todo.size(), opt.jobs);
-  const bool ran = runPoints(sw, todo);
+               sw.points.size() - pending.size(), pending.size(), opt.jobs);
+  const bool ran = runPoints(sw, pending);
   if (gStopSignal) return 130;
   if (!ran) return 2;
   return collect(sw) == 0 ? 0 : 1;

@@ -41,7 +41,7 @@ int depositParticles(const Model& model, const PackingOptions& options, State& s
   std::mt19937_64 rng(model.seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   // radii per species, truncated Gaussian (redrawn until inside [radiusMin, radiusMax])
-  std::vector<std::pair<int, double>> todo;
+  std::vector<std::pair<int, double>> pending;
   double rMax = 0;
   for (int s = 0; s < model.nSpecies; ++s) {
     const Species& sp = model.species[s];
@@ -51,11 +51,11 @@ int depositParticles(const Model& model, const PackingOptions& options, State& s
       if (sp.radiusSigma > 0) {
         do r = gauss(rng); while (r < sp.radiusMin || r > sp.radiusMax);
       }
-      todo.push_back({s, r});
+      pending.push_back({s, r});
       rMax = std::max(rMax, r);
     }
   }
-  if (!options.layered) std::shuffle(todo.begin(), todo.end(), rng);
+  if (!options.layered) std::shuffle(pending.begin(), pending.end(), rng);
   for (int i = 0; i < state.nParticles; ++i) rMax = std::max(rMax, state.radius[i]);
 
   const Vec3 L = model.box.size;
@@ -68,7 +68,7 @@ int depositParticles(const Model& model, const PackingOptions& options, State& s
   for (int i = 0; i < state.nParticles; ++i) grid.items[grid.index(state.position[i].x, state.position[i].y)].push_back(i);
 
   int failed = 0;
-  for (const auto& [s, r] : todo) {
+  for (const auto& [s, r] : pending) {
     const double clear = r * (1 + options.gap);
     const Vec3 lo = options.regionLo, hi = options.regionHi;
     if (2 * clear > hi.x - lo.x || 2 * clear > hi.y - lo.y) { ++failed; continue; }
