@@ -103,7 +103,7 @@ TEST(FrameOutputTest, FpsAndPhaseLockedFrameTimes) {
 }
 
 TEST(FrameOutputTest, SixtyFrameMovieHasTheRightCountAndSize) {
-  if (!haveFfmpeg()) GTEST_SKIP() << "ffmpeg is not installed";
+  if (!haveFfmpeg()) GTEST_FAIL() << "ffmpeg is not installed (test.sh installs it)";
   SmallRun r;
   const std::string dir = tempDir("movie");
   FrameOptions o;

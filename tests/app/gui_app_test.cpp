@@ -57,7 +57,7 @@ fs::path writeScene(const std::string& name) {
 bool haveXvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
 
 TEST(GuiAppTest, ScriptedRunUnderXvfbSavesAScreenshotWithParticles) {
-  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  if (!haveXvfb()) GTEST_FAIL() << "xvfb-run is not installed (test.sh installs xvfb)";
   const fs::path dir = writeScene("xvfb");
   const fs::path shot = dir / "shot.png";
   const std::string command = "xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(VIBROBED_BINARY) + " gui '" +

@@ -39,7 +39,7 @@ fs::path freshDir(const std::string& name) {
 
 TEST(HeadlessRunFramesTest, SixtyFrameMovieOfTheDefaultScene) {
   if (std::system("command -v ffmpeg > /dev/null && command -v ffprobe > /dev/null") != 0)
-    GTEST_SKIP() << "ffmpeg is not installed";
+    GTEST_FAIL() << "ffmpeg is not installed (test.sh installs it)";
   const fs::path dir = freshDir("movie");
   const std::string command = std::string(VIBROBED_BINARY) + " run default --set packing.settle_time=0 --time 0.01 " +
                               "--threads 1 --quiet --frames 60 --size 320x240 --out '" + dir.string() +

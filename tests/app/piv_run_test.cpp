@@ -123,7 +123,7 @@ TEST_F(PivRunTest, BadInputGivesClearErrors) {
 
 // the built binary: exit codes and the error text on stderr
 TEST_F(PivRunTest, BinaryExitCodes) {
-  if (!fs::exists(VIBROBED_BINARY)) GTEST_SKIP() << "vibrobed binary not built";
+  if (!fs::exists(VIBROBED_BINARY)) GTEST_FAIL() << "vibrobed binary not built";
   const std::string out = path("bin_out"), log = path("stderr.txt");
   const std::string ok = std::string(VIBROBED_BINARY) + " piv " + path("a.png") + " " + path("b.png") +
                          " --out " + out + " > /dev/null 2> " + log;
