@@ -183,39 +183,41 @@ struct V1Case {
   int window;
   double target;       // VALIDATION.md V1
   WindowShift method;  // the window placement the target is checked with
-  double limit;        // asserted; equals target except where noted
+  int pairs;           // image pairs averaged over
 };
 
 // Small (2-3 px) particle images are interpolated poorly, so window deformation adds error there
-// and the integer shift is checked; 8 px particles and beads are checked with deformation. At
-// N = 32 the 2-3 px case reaches 0.026 px against the 0.025 px target: a known gap. Here 0.03 is
-// only a regression guard; the VALIDATION.md target itself is asserted (and not yet met) in
-// PivLong.V1SmallParticlesAt32MeetTheTarget (label long).
+// and the integer shift is checked; 8 px particles and beads are checked with deformation (the
+// integer shift gives 0.12 px for 8 px particles at N = 32, above the 0.10 px target). The RMS is a
+// statistic over few independent windows: at N = 32 eight 256 x 256 pairs give about 500, so its
+// own scatter is about 3 %; the 2-3 px case, whose target is closest, averages 24 pairs (the first
+// eight alone give 0.0258 px, 48 pairs 0.0235 px).
 TEST(Piv, V1UniformSubpixelShifts) {
-  const V1Case cases[] = {{Seeding::Small, 32, 0.025, WindowShift::Integer, 0.03},
-                          {Seeding::Large, 32, 0.10, WindowShift::Deform, 0.10},
-                          {Seeding::Beads, 32, 0.035, WindowShift::Deform, 0.035},
-                          {Seeding::Small, 64, 0.012, WindowShift::Integer, 0.012},
-                          {Seeding::Large, 64, 0.055, WindowShift::Deform, 0.055},
-                          {Seeding::Beads, 64, 0.022, WindowShift::Deform, 0.022}};
+  const V1Case cases[] = {{Seeding::Small, 32, 0.025, WindowShift::Integer, 24},
+                          {Seeding::Large, 32, 0.10, WindowShift::Deform, 8},
+                          {Seeding::Beads, 32, 0.035, WindowShift::Deform, 8},
+                          {Seeding::Small, 64, 0.012, WindowShift::Integer, 16},
+                          {Seeding::Large, 64, 0.055, WindowShift::Deform, 8},
+                          {Seeding::Beads, 64, 0.022, WindowShift::Deform, 8}};
   for (const V1Case& c : cases) {
     for (WindowShift method : {WindowShift::Integer, WindowShift::Deform}) {
       const PivOptions o = options(c.window, c.window / 2, 2, method);
-      const ErrorStats s = uniformShiftErrors(c.seeding, o, 8, c.window == 32 ? 256 : 384);
+      const ErrorStats s = uniformShiftErrors(c.seeding, o, c.pairs, c.window == 32 ? 256 : 384);
       std::printf("[V1] %-6s N=%3d %-8s: rms %.4f px (target %.3f), bias (%+.4f, %+.4f), "
-                  "outliers %d/%d\n",
+                  "outliers %d/%d, %d pairs\n",
                   seedingName(c.seeding), c.window, shiftName(method), s.rms, c.target, s.biasX,
-                  s.biasY, s.outliers, s.vectors);
+                  s.biasY, s.outliers, s.vectors, c.pairs);
       if (method != c.method) continue;
-      EXPECT_LE(s.rms, c.limit) << seedingName(c.seeding) << " N=" << c.window;
+      EXPECT_LE(s.rms, c.target) << seedingName(c.seeding) << " N=" << c.window;
       EXPECT_LE(s.outlierFraction(), 0.01) << seedingName(c.seeding) << " N=" << c.window;
     }
   }
 }
 
+// the same 2-3 px, N = 32 case over 96 pairs (about 6000 independent windows)
 TEST(PivLong, V1SmallParticlesAt32MeetTheTarget) {
-  const ErrorStats s = uniformShiftErrors(Seeding::Small, options(32, 16, 2, WindowShift::Integer), 8, 256);
-  std::printf("[V1] small  N= 32 integer : rms %.4f px (VALIDATION.md target 0.025)\n", s.rms);
+  const ErrorStats s = uniformShiftErrors(Seeding::Small, options(32, 16, 2, WindowShift::Integer), 96, 256);
+  std::printf("[V1] small  N= 32 integer : rms %.4f px over 96 pairs (VALIDATION.md target 0.025)\n", s.rms);
   EXPECT_LE(s.rms, 0.025);
 }
 
