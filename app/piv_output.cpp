@@ -160,7 +160,11 @@ void PivOutput::finish(const sim::Model& model) {
   json.add("rms_particle_front", rmsFront);
   json.add("rms_piv", rmsPiv);
   json.add("rms_difference", rmsDifference_);
-  json.add("rms_difference_relative", rmsFront > 0 ? rmsDifference_ / rmsFront : 0.0);
+  // no interior (the bed loose at this phase, or no packed region): the comparison is undefined, not 0
+  if (interiorCount > 0 && rmsFront > 0)
+    json.add("rms_difference_relative", rmsDifference_ / rmsFront);
+  else
+    json.addRaw("rms_difference_relative", "null");
   const double rmsFrontBed = sim::spatialRms(front.vx, front.vz, &bed);
   json.add("rms_difference_relative_without_validity", rmsFrontBed > 0 ? sim::spatialRms(diff.vx, diff.vz, &bed) / rmsFrontBed : 0.0);
   json.add("rms_particle_depth", sim::spatialRms(depth.vx, depth.vz, &interior));
@@ -184,6 +188,12 @@ void PivOutput::finish(const sim::Model& model) {
   sim::writeRadialProfilesCsv(dir_ + "/profiles_particle_front.csv", front, heights);
   drawVectors(dir_ + "/vectors_last_pair.png", lastImage_, lastField_);
   drawMosaic(dir_ + "/correlation_mosaic_last_pair.png", lastImage_, previousImage_, lastField_, piv_);
+  if (interiorCount == 0)
+    std::fprintf(stderr,
+                 "vibrobed: warning: PIV found no bed interior (no window packed with front-layer particles and "
+                 "valid in 90 %% of the pairs; outliers %.0f %%): at phase %g deg the bed may be in flight, try "
+                 "another --piv-phase\n",
+                 100.0 * invalid / double(fields_.size() * grid_.size()), options_.phaseDegrees);
   std::fprintf(stderr,
                "vibrobed: PIV %zu pairs (%dx%d px, %d windows): RMS particle front %.4g m/s, PIV %.4g m/s, "
                "difference %.4g m/s (%.1f %%) over %d interior windows; wrote %s\n",
