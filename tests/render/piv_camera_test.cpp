@@ -102,5 +102,50 @@ TEST(PivCameraTest, PivOfARigidlyShiftedBedMatchesTheParticleField) {
   EXPECT_LT(rms, 0.1);
 }
 
+
+// The correlation peak of rendered sphere images is cone-like, not Gaussian, so the 3-point fit
+// pulls small sub-pixel shifts towards zero: with integer window shifts PIV reads ~13 % short at
+// 0.05-0.2 px (the convection per cycle of a V3 bed). Iterated window deformation drives the
+// residual to zero, where the fit is unbiased.
+TEST(PivCameraTest, SmallShiftsOfRenderedBedsNeedIteratedDeformation) {
+  struct Setting {
+    sim::WindowShift shift;
+    int passes;
+    double tolerance;  // on the ratio PIV / true shift; < 0: only printed
+  };
+  for (const Setting& setting : {Setting{sim::WindowShift::Integer, 2, -1}, Setting{sim::WindowShift::Deform, 4, 0.02}}) {
+    for (double sx : {0.05, 0.2, 0.5}) {
+      sim::Compiled c = test::compileInline(kBed);
+      PivImager imager(c.model, {8, false, 0.25f});
+      const sim::PixelMapping& m = imager.camera().mapping;
+      const sim::GreyImage a = imager.render(c.model, c.state);
+      const sim::ParticleSnapshot before = sim::takeSnapshot(c.state);
+      for (int i = 0; i < c.state.nParticles; ++i) c.state.position[i] += sim::Vec3{sx / m.pixelsPerMeter, 0, 0};
+      c.state.time += 1.0 / 30;
+      const sim::GreyImage b = imager.render(c.model, c.state);
+      sim::PivOptions o;
+      o.windowShift = setting.shift;
+      o.passes = setting.passes;
+      const sim::PivField piv = sim::computePiv(a, b, o);
+      const sim::VelocityGrid field = sim::particleField(c.model, before, sim::takeSnapshot(c.state), m,
+                                                         sim::pivWindowGrid(a.width, a.height, o), sim::ParticleLayer::Front);
+      double mx = 0, mz = 0;
+      int n = 0;
+      for (size_t k = 0; k < piv.size(); ++k) {
+        if (!field.valid[k] || field.weight[k] < 8) continue;  // inside the packed bed
+        mx += piv.dx[k], mz += piv.dy[k], ++n;
+      }
+      ASSERT_GT(n, 20);
+      const double ratio = mx / n / sx;
+      std::printf("rendered beads shifted %.2f px: %s, %d passes: PIV %.4f px (ratio %.3f), cross %.4f px\n", sx,
+                  setting.shift == sim::WindowShift::Integer ? "integer" : "deform", setting.passes, mx / n, ratio, mz / n);
+      if (setting.tolerance > 0) {
+        EXPECT_NEAR(ratio, 1.0, setting.tolerance) << sx;
+        EXPECT_LT(std::abs(mz / n), 0.01) << sx;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace vibrobed::render
