@@ -101,13 +101,16 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
     size_t next = 0;
     int wait = 0;
     const double startTime = glfwGetTime();
+    const double startSimTime = s.state.time;
     while (!glfwWindowShouldClose(window.handle())) {
       glfwPollEvents();
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
 
-      while (wait == 0 && next < script.size()) wait = runGuiCommand(s, script[next++]);
+      // a script waits for frames (`wait N`) or for simulated time (`until T`, while the run plays)
+      const auto scriptWaits = [&] { return wait > 0 || (s.state.time < s.untilTime && s.playing && s.banner.empty()); };
+      while (!scriptWaits() && next < script.size()) wait = runGuiCommand(s, script[next++]);
       if (wait > 0) --wait;
       int width = 0, height = 0, windowWidth = 0, windowHeight = 0;
       window.framebufferSize(width, height);
@@ -155,8 +158,9 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
     }
     if (!s.banner.empty()) std::fprintf(stderr, "vibrobed gui: %s\n", s.banner.c_str());
     const double seconds = glfwGetTime() - startTime;
-    std::fprintf(stderr, "vibrobed gui: %lld frames in %.2f s (%.1f frames/s), %d particles\n", s.frame, seconds,
-                 seconds > 0 ? double(s.frame) / seconds : 0.0, s.state.nParticles);
+    std::fprintf(stderr, "vibrobed gui: %lld frames in %.2f s (%.1f frames/s), %d particles, simulated %.4f s (%.4f simulated s per wall s)\n",
+                 s.frame, seconds, seconds > 0 ? double(s.frame) / seconds : 0.0, s.state.nParticles,
+                 s.state.time - startSimTime, seconds > 0 ? (s.state.time - startSimTime) / seconds : 0.0);
   }
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
@@ -219,7 +223,7 @@ void registerGuiCommand(CLI::App& root, int& exitCode) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--screenshot", opt->screenshot, "Save a PNG of the window at the end");
   cmd->add_option("--script", opt->script,
-                  "Commands separated by ';' or a file of them: set frequency 60; step 10; screenshot a.png; wait 5; quit");
+                  "Commands separated by ';' or a file of them: set frequency 60; step 10; screenshot a.png; wait 5; until 0.5; quit");
   cmd->add_option("--threads", opt->threads, "OpenMP threads")->check(CLI::Range(1, 256));
   cmd->add_option_function<std::string>(
       "--size",

@@ -173,9 +173,10 @@ int runGuiCommand(GuiSession& s, const std::string& line) {
     if (a.empty()) throw std::runtime_error("'" + line + "': screenshot FILE.png");
     s.screenshotRequested = a;
   } else if (verb == "wait") return std::max(0, int(number(a)));
+  else if (verb == "until") s.untilTime = number(a);  // the script goes on once the simulated time reaches T
   else if (verb == "quit") s.quitRequested = true;
   else throw std::runtime_error("unknown script command '" + verb + "' (set hold_gamma play pause step reset "
-                                "steps_per_frame color camera arrows clip screenshot wait quit)");
+                                "steps_per_frame color camera arrows clip screenshot wait until quit)");
   return 0;
 }
 

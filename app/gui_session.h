@@ -79,6 +79,7 @@ struct GuiSession {
   int recordFrame = 0;
   std::string recordDir = "out/record";
   bool quitRequested = false;
+  double untilTime = -1;                // [s] script `until T`: simulated time the script waits for
 
   void load(const std::string& path, const std::vector<std::string>& overrides);
   void reset();

@@ -80,6 +80,23 @@ TEST(GuiAppTest, ScriptedRunUnderXvfbSavesAScreenshotWithParticles) {
   EXPECT_GT(red, 2000);
 }
 
+TEST(GuiAppTest, ScriptWaitsForSimulatedTime) {
+  if (!haveXvfb()) GTEST_FAIL() << "xvfb-run is not installed (test.sh installs xvfb)";
+  const fs::path dir = writeScene("until");
+  const std::string command = "xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(VIBROBED_BINARY) + " gui '" +
+                              (dir / "scene.toml").string() + "' --size 800x600 --script 'until 0.01; quit' > '" +
+                              (dir / "log.txt").string() + "' 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << std::ifstream(dir / "log.txt").rdbuf();
+  std::stringstream log;
+  log << std::ifstream(dir / "log.txt").rdbuf();
+  const size_t at = log.str().find("simulated ");
+  ASSERT_NE(at, std::string::npos) << log.str();
+  const double simulated = std::atof(log.str().c_str() + at + 10);
+  std::printf("gui script 'until 0.01': %s", log.str().substr(log.str().rfind("vibrobed gui:")).c_str());
+  EXPECT_GE(simulated, 0.01);
+  EXPECT_LT(simulated, 0.05);  // stops soon after, not at the end of the run
+}
+
 TEST(GuiAppTest, WithoutADisplayRendersAHeadlessDemo) {
   const fs::path dir = writeScene("nodisplay");
   const std::string command = "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(VIBROBED_BINARY) + " gui '" +
