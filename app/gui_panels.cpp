@@ -10,6 +10,7 @@
 #include "app/gui_session.h"
 #include "app/scene_files.h"
 #include "render/colormap.h"
+#include "sim/gas/flow_solver.h"
 #include "sim/scene/compile_scene.h"
 
 namespace vibrobed::app {
@@ -151,7 +152,12 @@ void statsPanel(GuiSession& s) {
   ImGui::Text("%.1f frames/s   t = %.4f s", io.Framerate, s.state.time);
   ImGui::Text("sim/wall = %.3g (simulated s per wall s)", s.simPerWall);
   ImGui::Text("%d particles, max overlap %.2f %% of d", s.state.nParticles, 100 * s.work.maxOverlapRatio);
-  ImGui::Text("gas mass error: %s", s.model.gas.enabled ? "(see gas stats)" : "n/a (vacuum)");
+  if (s.model.gas.enabled) {
+    const sim::GasStats g = sim::gasStats(s.model, s.state, s.work);
+    ImGui::Text("gas mass change %.1e, bed pressure drop %.1f Pa", g.relativeMassChange, g.bedPressureDrop);
+  } else {
+    ImGui::Text("gas: none (vacuum)");
+  }
   const sim::Profile& p = s.work.profile;
   if (p.steps > 0 && ImGui::BeginTable("profile", 2, ImGuiTableFlags_RowBg)) {
     const std::pair<const char*, double> stages[] = {
