@@ -154,7 +154,8 @@ void statsPanel(GuiSession& s) {
   ImGui::Text("%d particles, max overlap %.2f %% of d", s.state.nParticles, 100 * s.work.maxOverlapRatio);
   if (s.model.gas.enabled) {
     const sim::GasStats g = sim::gasStats(s.model, s.state, s.work);
-    ImGui::Text("gas mass change %.1e, bed pressure drop %.1f Pa", g.relativeMassChange, g.bedPressureDrop);
+    ImGui::Text("gas mass change %.1e", g.relativeMassChange);
+    ImGui::Text("gas pressure drop over the bed %.1f Pa", g.bedPressureDrop);
   } else {
     ImGui::Text("gas: none (vacuum)");
   }
