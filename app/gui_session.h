@@ -22,7 +22,7 @@ struct GuiOptions {
   std::string script;              // commands (or a file of them), see runGuiCommand
   int threads = 1;                 // llvmpipe shares the cores: OpenMP barriers spin against it
   int width = 1280, height = 800;
-  double demoTime = 0.25;           // headless fallback: simulated seconds of the demo
+  double demoTime = 0.5;            // headless fallback: simulated seconds of the demo (the default bed segregates by then)
   std::string demoOut = "out/demo";
 };
 
