@@ -11,6 +11,7 @@
 #include "app/commands.h"
 #include "app/run_analysis.h"
 #include "app/run_output.h"
+#include "app/scene_analysis.h"
 #include "app/scene_files.h"
 #include "sim/analysis/bed_stats.h"
 #include "sim/check.h"
@@ -47,6 +48,8 @@ int runHeadless(const RunOptions& opt) {
   sim::prepareWorkspace(model, state, work, opt.threads);
   StatsWriter stats(out + "/stats.csv", model);
   RunAnalysis analysis(model);
+  FieldAnalysis field(model);    // [analysis] velocity_field (thesis ch. 3, 5)
+  ImpactAnalysis impact(model);  // [intruder] (thesis ch. 6)
   std::fprintf(stderr, "vibrobed run %s: %d particles, dt = %.4g s (K_N = %.3g), %d sub-steps per DT, %s\n",
                model.name.c_str(), state.nParticles, model.particleTimeStep, model.stepsPerContact,
                model.particleStepsPerGasStep, model.gas.enabled ? "gas on" : "vacuum (no gas stages)");
@@ -71,6 +74,8 @@ int runHeadless(const RunOptions& opt) {
       }
       sim::step(model, state, work);
       analysis.afterStep(model, state);
+      field.afterStep(model, state);
+      impact.afterStep(model, state);
       if (!opt.quiet && wall() > nextProgress) {
         progress(state.time, model.endTime, wall(), false);
         nextProgress = wall() + 1.0;
@@ -119,7 +124,11 @@ int runHeadless(const RunOptions& opt) {
   summary.add("stats_rows", stats.rows());
   const sim::BedStats b = sim::computeBedStats(model, state);
   summary.add("final_h_rel", b.hRel);
-  if (status == "completed") analysis.write(model, state, out, summary);  // profile.csv, cycle.csv
+  if (status == "completed") {
+    analysis.write(model, state, out, summary);  // profile.csv, cycle.csv
+    field.write(model, out, summary);            // velocity_field.csv, histograms
+  }
+  impact.write(model, out, summary);             // trajectory.csv (also after an instability)
   std::string profile = "{";
   const std::pair<const char*, double> stages[] = {
       {"neighbor_list", p.neighborList}, {"body_forces", p.bodyForces}, {"contacts", p.contacts}, {"walls", p.walls},

@@ -15,7 +15,7 @@ std::string assetsDir() {
 }
 
 std::string resolveScenePath(const std::string& name) {
-  if (fs::exists(name)) return name;
+  if (fs::is_regular_file(name)) return name;  // a folder of the same name (an output dir) is no scene
   const fs::path preset = fs::path(assetsDir()) / "scenes" / (name + (fs::path(name).extension() == ".toml" ? "" : ".toml"));
   if (fs::exists(preset)) return preset.string();
   throw sim::SceneError(name, "(file)", 0, "a scene file or a preset name (see `vibrobed scenes`)",

@@ -44,6 +44,33 @@ struct Plane {
   std::string name;   // "x-", "x+", ..., or "plane N"
 };
 
+// One large sphere among small ones (thesis ch. 6): its own neighbor list through the cell grid,
+// not coupled to the gas (void fraction and drag leave it out), released at releaseTime.
+struct Intruder {
+  bool enabled = false;
+  int species = -1;            // its species index (the last one, count 1)
+  Vec3 position;               // centre held until the release [m] box frame
+  Vec3 velocity;               // velocity given at the release [m/s]
+  double surfaceGap = -1;      // >= 0: at the release z = top of the bed + R + gap [m]; < 0: z as held
+  double releaseTime = 0;      // [s]; before it the sphere is held still
+  bool guided = true;          // frictionless front/back guide walls: y fixed, no contact with y-/y+
+  double moveSkin = 0;         // [m] intruder displacement that triggers its own list rebuild
+};
+
+// What `vibrobed run` measures besides stats.csv ([analysis] in the scene, docs/scenes.md).
+enum class FieldMode { None, PhaseLocked, Sampled };  // off | displacements over 1/f (eqs. 3.4-3.5) | velocities every interval (§5.6)
+struct AnalysisSettings {
+  FieldMode field = FieldMode::None;
+  bool frontLayer = true;      // centres within one diameter of the front wall (PIV's view) | all particles
+  double fieldStart = 0;       // [s] averaging starts
+  double fieldInterval = 0.04; // [s] Sampled: spacing of the fields (thesis §5.6.2: 25 Hz)
+  double fieldWindow = 0.02;   // [m] interrogation area side
+  double fieldOverlap = 0.75;  // [-]
+  double fieldZMin = 0;        // [m] analysed area: window centres within [zMin, zMax] (zMax 0 = box height)
+  double fieldZMax = 0;
+  double voidBin = 0;          // [m] bin height of the intruder column (0 = 2 small diameters)
+};
+
 struct Box {
   Vec3 size;  // L_x (width), L_y (depth), L_z (height) [m]; box frame origin at the bottom-left-front corner
 };
@@ -60,6 +87,8 @@ struct Model {
   Vibration vibration;               // eqs. 2.22-2.24
   Vec3 gravity{0, 0, -9.81};         // g [m/s^2] in the lab
   GasModel gas;
+  Intruder intruder;
+  AnalysisSettings analysis;
 
   Integrator integrator = Integrator::FirstOrder;
   double particleTimeStep = 0;       // Delta t [s], eq. 2.20
@@ -79,6 +108,7 @@ struct Model {
   unsigned long long seed = 1;       // packing and radius draws
 
   const PairParameters& pair(int a, int b) const { return pairs[a * nSpecies + b]; }
+  bool isIntruder(int speciesIndex) const { return intruder.enabled && speciesIndex == intruder.species; }
 };
 
 }  // namespace vibrobed::sim

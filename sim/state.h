@@ -25,6 +25,8 @@ struct State {
   std::vector<std::int32_t> species;  // (nParticles) compile
   std::vector<std::int32_t> id;     // persistent particle id (nParticles) compile; survives re-sorts
 
+  bool intruderReleased = false;    // the intruder got its velocity (Model::intruder) step
+
   GasState gas;
 };
 

@@ -2,9 +2,10 @@
 //  1. for each particle sub-step Delta t (particleStepsPerGasStep of them):
 //     a. neighbor list, rebuilt when a particle moved more than half the skin (eq. 2.21)
 //     b. body forces m (g - a_box(t)) in the box frame (eq. 2.1)
-//     c. contact forces, particle-particle (eqs. 2.2-2.9) and particle-wall (eq. 2.10)
+//     c. contact forces, particle-particle (eqs. 2.2-2.9) and particle-wall (eq. 2.10), then the
+//        intruder's (thesis ch. 6: its own list, walls without the guide faces)
 //     d. gas drag and pressure-gradient force (eqs. 2.11-2.13), when the gas is enabled
-//     e. integration (eqs. 2.15-2.17, or velocity Verlet)
+//     e. integration (eqs. 2.15-2.17, or velocity Verlet); the intruder held, released or guided
 //  2. void fraction (eq. 2.14) and the gas solve over DT (eqs. 2.25-2.38), when the gas is enabled
 //  3. checkState: NaN, overlap, escape, energy (every DT; every 16 steps without gas)
 #include "sim/step.h"
@@ -19,6 +20,7 @@
 #include "sim/coupling/void_fraction.h"
 #include "sim/dem/forces.h"
 #include "sim/dem/integrate.h"
+#include "sim/dem/intruder.h"
 #include "sim/dem/neighbor_list.h"
 #include "sim/gas/flow_solver.h"
 
@@ -47,6 +49,10 @@ void computeForces(const Model& model, State& state, Workspace& work, Clock::tim
   prof.contacts += since(t0);
   addWallForces(model, state, work);
   prof.walls += since(t0);
+  if (work.intruder.index >= 0) {
+    addIntruderForces(model, state, work);
+    prof.contacts += since(t0);
+  }
   if (model.gas.enabled) {
     addDragForces(model, state, work);  // eqs. 2.11-2.13 and -V grad p, held over the gas step
     prof.drag += since(t0);
@@ -62,8 +68,10 @@ void prepareWorkspace(const Model& model, State& state, Workspace& work, int nTh
   // a speed no run reaches: 100 x (fastest initial particle + plate speed + free fall over the box)
   double v0 = 0;
   for (const Vec3& v : state.velocity) v0 = std::max(v0, norm(v));
+  if (model.intruder.enabled) v0 = std::max(v0, norm(model.intruder.velocity));
   const double vPlate = model.vibration.amplitude * model.vibration.omega();
   work.speedLimit = 100.0 * (v0 + vPlate + std::sqrt(2 * norm(model.gravity) * model.box.size.z) + 1e-3);
+  work.intruder.index = findIntruder(model, state);
   updateNeighborList(model, state, work, true);
 }
 
@@ -75,12 +83,14 @@ void step(const Model& model, State& state, Workspace& work) {
       computeForces(model, state, work, t0);
       integrateParticles(model, state, work);
       state.time += model.particleTimeStep;
+      constrainIntruder(model, state, work);
     } else {
       if (!work.forcesValid) computeForces(model, state, work, t0);
       verletKickDrift(model, state, work);
       state.time += model.particleTimeStep;
       computeForces(model, state, work, t0);
       verletKick(model, state, work);
+      constrainIntruder(model, state, work);
       work.forcesValid = true;
     }
     prof.integrate += since(t0);

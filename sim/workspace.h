@@ -38,6 +38,19 @@ struct WallList {
   std::vector<Vec3> history;           // [m] (nEntries), empty when mu == 0
 };
 
+// The intruder's partners (Model::intruder), found through the cell grid over the cells its sphere
+// covers; rebuilt with the pair list and whenever it moved more than moveSkin since.
+struct IntruderList {
+  int index = -1;                      // current particle index of the intruder, -1 = none
+  std::vector<std::int32_t> partner;   // (nEntries) ascending
+  std::vector<Vec3> history;           // tangential spring xi [m] (nEntries), empty when mu == 0
+  std::vector<Vec3> wallHistory;       // [m] (planes) the intruder's wall springs
+  Vec3 positionAtBuild;                // [m]
+  double reach = 0;                    // [m] partners within R + r_j + reach at the build
+  long long builds = 0;
+  bool valid = false;
+};
+
 struct CellGrid {
   int nx = 0, ny = 0, nz = 0;
   double cellSize = 0;                 // [m] >= 2 R_max + skin
@@ -51,6 +64,7 @@ struct Workspace {
   NeighborList neighbors;
   WallList walls;
   CellGrid cells;
+  IntruderList intruder;
   int nThreads = 1;
   std::vector<std::vector<Vec3>> threadForce;   // per-thread force accumulators (nThreads x nParticles)
   std::vector<std::vector<Vec3>> threadTorque;

@@ -7,17 +7,18 @@
 
 namespace vibrobed::sim {
 
+// the bed's species only: an intruder (thesis ch. 6) is not part of the bed
 int densestSpecies(const Model& m) {
   int best = 0;
   for (int s = 1; s < m.nSpecies; ++s)
-    if (m.species[s].density > m.species[best].density) best = s;
+    if (!m.isIntruder(s) && m.species[s].density > m.species[best].density) best = s;
   return best;
 }
 
 int lightestSpecies(const Model& m) {
   int best = 0;
   for (int s = 1; s < m.nSpecies; ++s)
-    if (m.species[s].density < m.species[best].density) best = s;
+    if (!m.isIntruder(s) && m.species[s].density < m.species[best].density) best = s;
   return best;
 }
 
@@ -40,6 +41,7 @@ BedStats computeBedStats(const Model& model, const State& state) {
     const double z = state.position[i].z;
     b.meanHeight[state.species[i]] += z;
     ++count[state.species[i]];
+    if (model.isIntruder(state.species[i])) continue;
     heights.push_back(z);
     lowest = std::min(lowest, z - state.radius[i]);
   }

@@ -109,7 +109,7 @@ void ensureParticleWeights(const Model& model, const State& state, Workspace& wo
   const int mapped = std::min<int>(state.nParticles, state.gas.couplingPosition.size());
   const GasParticleWeights& pw = work.gas.particleWeights;
   if (static_cast<int>(pw.start.size()) >= mapped + 1) return;
-  computeParticleWeights(model, state.gas.couplingPosition, state.radius, mapped, work.gas.particleWeights);
+  computeParticleWeights(model, state.gas.couplingPosition, state.radius, state.species, mapped, work.gas.particleWeights);
 }
 
 }  // namespace
@@ -137,6 +137,10 @@ void mapDragToGrid(const Model& model, State& state, Workspace& work) {
       eps += pw.weight[e] * t.eps;
       rho += pw.weight[e] * t.rho;
       u += pw.weight[e] * t.velocity;
+    }
+    if (pw.start[p] == pw.start[p + 1]) {  // the intruder: not coupled
+      s.dragCoefficient[p] = 0;
+      continue;
     }
     const double R = state.radius[p];
     const double Re = 2 * R * rho * eps * norm(u - s.couplingVelocity[p]) / mu;

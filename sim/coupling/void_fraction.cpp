@@ -38,12 +38,16 @@ AxisWeights axisWeights(double x, double R, double h, int n) {
 }
 
 void computeParticleWeights(const Model& model, const std::vector<Vec3>& position, const std::vector<double>& radius,
-                            int n, GasParticleWeights& out) {
+                            const std::vector<std::int32_t>& species, int n, GasParticleWeights& out) {
   const GasGrid g(model.gas);
   out.start.assign(n + 1, 0);
   out.cell.clear();
   out.weight.clear();
   for (int p = 0; p < n; ++p) {
+    if (model.isIntruder(species[p])) {  // not coupled to the gas (thesis ch. 6): no volume, no drag
+      out.start[p + 1] = static_cast<int>(out.cell.size());
+      continue;
+    }
     const Vec3& x = position[p];
     const double R = radius[p];
     const AxisWeights wx = axisWeights(x.x, R, g.h[0], g.n[0]);
@@ -64,7 +68,7 @@ void computeParticleWeights(const Model& model, const std::vector<Vec3>& positio
 void computeVoidFraction(const Model& model, State& state, Workspace& work) {
   const GasGrid g(model.gas);
   GasParticleWeights& pw = work.gas.particleWeights;
-  computeParticleWeights(model, state.position, state.radius, state.nParticles, pw);
+  computeParticleWeights(model, state.position, state.radius, state.species, state.nParticles, pw);
   std::vector<double> solid(g.nCells(), 0.0);
   for (int p = 0; p < state.nParticles; ++p) {
     const double R = state.radius[p], volume = 4.0 / 3.0 * M_PI * R * R * R;

@@ -20,7 +20,7 @@ AxisWeights axisWeights(double x, double radius, double h, int n);
 
 // w_ic of every particle (CSR) for the given positions
 void computeParticleWeights(const Model& model, const std::vector<Vec3>& position, const std::vector<double>& radius,
-                            int n, GasParticleWeights& out);
+                            const std::vector<std::int32_t>& species, int n, GasParticleWeights& out);
 
 // eps_c = 1 - sum_i w_ic V_i / V_cell over all particles (eq. 2.14), w_ic = product of the three
 // axis fractions (exact for a sphere cut by one face). Then maps the drag coefficients to the

@@ -23,13 +23,14 @@ void integrateParticles(const Model& model, State& state, Workspace& work) {
   const double* ii = state.invInertia.data();
   const Vec3* x0 = work.neighbors.positionAtBuild.data();
   const Vec3* xw = work.walls.positionAtBuild.data();
+  const int intruder = work.intruder.index;  // has its own list criterion (intruder.cpp)
   DisplacementBounds b;
 #pragma omp parallel for num_threads(work.nThreads) schedule(static) reduction(bounds : b)
   for (int i = 0; i < n; ++i) {
     v[i] += (dt * im[i]) * f[i];  // eq. 2.15
     x[i] += dt * v[i];            // eq. 2.16
     w[i] += (dt * ii[i]) * t[i];  // eq. 2.17
-    b.add(x[i] - x0[i], x[i] - xw[i]);
+    if (i != intruder) b.add(x[i] - x0[i], x[i] - xw[i]);
   }
   storeDisplacementBounds(b, work);
 }
@@ -39,13 +40,14 @@ void verletKickDrift(const Model& model, State& state, Workspace& work) {
   const int n = state.nParticles;
   const Vec3* x0 = work.neighbors.positionAtBuild.data();
   const Vec3* xw = work.walls.positionAtBuild.data();
+  const int intruder = work.intruder.index;
   DisplacementBounds b;
 #pragma omp parallel for num_threads(work.nThreads) schedule(static) reduction(bounds : b)
   for (int i = 0; i < n; ++i) {
     state.velocity[i] += (0.5 * dt * state.invMass[i]) * state.force[i];
     state.angularVelocity[i] += (0.5 * dt * state.invInertia[i]) * state.torque[i];
     state.position[i] += dt * state.velocity[i];
-    b.add(state.position[i] - x0[i], state.position[i] - xw[i]);
+    if (i != intruder) b.add(state.position[i] - x0[i], state.position[i] - xw[i]);
   }
   storeDisplacementBounds(b, work);
 }

@@ -8,6 +8,8 @@
 
 #include <omp.h>
 
+#include "sim/dem/intruder.h"
+
 namespace vibrobed::sim {
 
 namespace {
@@ -24,8 +26,10 @@ struct OldWall {
 
 void buildCells(const Model& model, const State& state, Workspace& work) {
   CellGrid& g = work.cells;
+  // one cell size from the largest small particle: the intruder has its own list (intruder.cpp)
   double rMax = 0;
-  for (int i = 0; i < state.nParticles; ++i) rMax = std::max(rMax, state.radius[i]);
+  for (int i = 0; i < state.nParticles; ++i)
+    if (i != work.intruder.index) rMax = std::max(rMax, state.radius[i]);
   const double reach = 2 * rMax + model.neighborSkin;
   const Vec3 L = model.box.size;
   // particles may sit slightly outside the box (extra planes, overlap): pad by one cell
@@ -95,6 +99,7 @@ void sortByCell(State& state, Workspace& work, std::vector<OldContact>& contacts
   for (OldWall& w : walls) w.particle = newIndex[w.particle];
   std::sort(walls.begin(), walls.end(),
             [](const OldWall& x, const OldWall& y) { return x.particle != y.particle ? x.particle < y.particle : x.plane < y.plane; });
+  remapIntruder(newIndex, work.intruder);
   // cell items now refer to the new order
   for (int k = 0; k < state.nParticles; ++k) work.cells.items[k] = k;
   permute(work.cells.cellOf, order);
@@ -110,6 +115,7 @@ void buildPairs(const Model& model, const State& state, Workspace& work) {
   std::vector<int> chunkBegin(nThreads + 1);
   for (int t = 0; t <= nThreads; ++t) chunkBegin[t] = static_cast<int>(static_cast<long long>(n) * t / nThreads);
   const double skin = model.neighborSkin;
+  const int intruder = work.intruder.index;  // in its own list, never in this one
 #pragma omp parallel num_threads(nThreads)
   {
     const int t = omp_get_thread_num();
@@ -124,7 +130,7 @@ void buildPairs(const Model& model, const State& state, Workspace& work) {
       const double ri = state.radius[i];
       const bool fixedI = state.invMass[i] == 0;
       const size_t first = out.size();
-      for (int dz = -1; dz <= 1; ++dz) {
+      for (int dz = -1; dz <= 1 && i != intruder; ++dz) {
         const int z = cz + dz;
         if (z < 0 || z >= g.nz) continue;
         for (int dy = -1; dy <= 1; ++dy) {
@@ -137,7 +143,7 @@ void buildPairs(const Model& model, const State& state, Workspace& work) {
             const std::int32_t* end = g.items.data() + g.cellStart[cell + 1];
             for (const std::int32_t* it = std::upper_bound(g.items.data() + g.cellStart[cell], end, i); it != end; ++it) {
               const int j = *it;
-              if (fixedI && state.invMass[j] == 0) continue;  // two glued particles never interact
+              if ((fixedI && state.invMass[j] == 0) || j == intruder) continue;  // two glued particles never interact
               const double cut = ri + state.radius[j] + skin;
               if (norm2(state.position[j] - pi) < cut * cut) out.push_back(j);
             }
@@ -180,7 +186,7 @@ void buildWalls(const Model& model, const State& state, Workspace& work) {
   wl.plane.clear();
   wl.sqrtMass.clear();
   for (int i = 0; i < state.nParticles; ++i) {
-    if (state.invMass[i] == 0) continue;
+    if (state.invMass[i] == 0 || i == work.intruder.index) continue;  // the intruder meets walls in intruder.cpp
     for (int p = 0; p < static_cast<int>(model.planes.size()); ++p) {
       const Plane& pl = model.planes[p];
       if (dot(pl.normal, state.position[i]) - pl.offset < state.radius[i] + model.neighborSkin) {
@@ -238,7 +244,8 @@ void restoreWallHistory(Workspace& work, const std::vector<OldWall>& walls) {
 }  // namespace
 
 void storeDisplacementBounds(const DisplacementBounds& b, Workspace& work) {
-  work.neighbors.pairDisplacement2 = std::min(b.pair2, 0.25 * norm2(b.hi - b.lo));
+  // with an intruder the absolute displacement counts: its list relies on |x - x_build| <= skin/2
+  work.neighbors.pairDisplacement2 = work.intruder.index >= 0 ? b.pair2 : std::min(b.pair2, 0.25 * norm2(b.hi - b.lo));
   work.walls.maxDisplacement2 = b.wall2;
   work.neighbors.displacementFresh = true;
 }
@@ -248,7 +255,8 @@ namespace {
 DisplacementBounds measureDisplacements(const State& state, const Workspace& work) {
   DisplacementBounds b;
   for (int i = 0; i < state.nParticles; ++i)
-    b.add(state.position[i] - work.neighbors.positionAtBuild[i], state.position[i] - work.walls.positionAtBuild[i]);
+    if (i != work.intruder.index)
+      b.add(state.position[i] - work.neighbors.positionAtBuild[i], state.position[i] - work.walls.positionAtBuild[i]);
   return b;
 }
 
@@ -263,6 +271,7 @@ bool updateNeighborList(const Model& model, State& state, Workspace& work, bool 
     if (!nl.displacementFresh) storeDisplacementBounds(measureDisplacements(state, work), work);
     nl.displacementFresh = false;
     if (nl.pairDisplacement2 <= half * half) {
+      if (work.intruder.index >= 0) updateIntruderList(model, state, work, false);
       if (work.walls.maxDisplacement2 <= half * half) return false;
       // only the wall list is stale (the bed moved as a whole): rebuild it alone, keeping its springs
       std::vector<OldWall> walls = model.tangentialHistory ? collectWallHistory(work) : std::vector<OldWall>{};
@@ -293,6 +302,7 @@ bool updateNeighborList(const Model& model, State& state, Workspace& work, bool 
   nl.valid = true;
   ++nl.builds;
   ++work.walls.builds;
+  if (work.intruder.index >= 0) updateIntruderList(model, state, work, true);
   return true;
 }
 

@@ -172,6 +172,62 @@ void readGluedWalls(SceneReader& r, Model& m, State& st, PackingOptions& pack) {
   }
 }
 
+// [intruder]: one large sphere as an extra species (thesis ch. 6); its particle is added after the deposit
+void readIntruderSpecies(SceneReader& r, Model& m) {
+  if (!r.has("intruder")) return;
+  if (m.nSpecies >= kMaxSpecies) throw r.error("intruder", "at most " + std::to_string(kMaxSpecies - 1) + " species with an intruder", "too many species");
+  Intruder& in = m.intruder;
+  Species sp;
+  sp.name = r.text("intruder.name", "intruder");
+  for (const Species& other : m.species)
+    if (other.name == sp.name) throw r.error("intruder.name", "a name no species has", "duplicate species name \"" + sp.name + "\"");
+  sp.radius = sp.radiusMin = sp.radiusMax = r.number("intruder.radius", 7.5e-3, Range::positive(1.0, "m"));
+  sp.density = r.number("intruder.density", 1400, Range::positive(1e5, "kg/m^3"));
+  const auto c = r.numbers("intruder.color", {0.85, 0.25, 0.2}, 3, Range::closed(0, 1));
+  sp.color = {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2])};
+  const Vec3 L = m.box.size;
+  const auto p = r.numbers("intruder.position", {0.5 * L.x, 0.5 * L.y, L.z - sp.radius}, 3, Range::closed(-100, 100, "m"));
+  const auto v = r.numbers("intruder.velocity", {0, 0, 0}, 3, Range::closed(-1000, 1000, "m/s"));
+  in.position = {p[0], p[1], p[2]};
+  in.velocity = {v[0], v[1], v[2]};
+  in.surfaceGap = r.number("intruder.surface_gap", -1, Range::closed(-1, 100, "m (< 0 = keep position.z)"));
+  in.releaseTime = r.number("intruder.release_time", 0, Range::nonNegative(1e6, "s"));
+  in.guided = r.boolean("intruder.guided", true);
+  in.moveSkin = r.number("intruder.move_skin", 0, Range::nonNegative(1.0, "m (0 = 2 neighbor skins)"));
+  if (in.position.x < sp.radius || in.position.x > L.x - sp.radius || in.position.z < sp.radius || in.position.z > L.z - sp.radius)
+    throw r.error("intruder.position", "inside the box by one radius in x and z", "the intruder does not fit at this position");
+  in.enabled = true;
+  in.species = m.nSpecies;
+  m.species.push_back(sp);
+  ++m.nSpecies;
+}
+
+void readAnalysis(SceneReader& r, Model& m) {
+  AnalysisSettings& a = m.analysis;
+  const std::string mode = r.choice("analysis.velocity_field", "none", {"none", "phase-locked", "sampled"});
+  a.field = mode == "phase-locked" ? FieldMode::PhaseLocked : mode == "sampled" ? FieldMode::Sampled : FieldMode::None;
+  a.frontLayer = r.choice("analysis.field_layer", "front", {"front", "all"}) == "front";
+  a.fieldStart = r.number("analysis.field_start", 0, Range::nonNegative(1e6, "s"));
+  a.fieldInterval = r.number("analysis.field_interval", 0.04, Range::positive(1e6, "s"));
+  a.fieldWindow = r.number("analysis.field_window", 0.02, Range::positive(std::min(m.box.size.x, m.box.size.z), "m (<= box width and height)"));
+  a.fieldOverlap = r.number("analysis.field_overlap", 0.75, Range::closed(0, 0.9));
+  a.fieldZMin = r.number("analysis.field_z_min", 0, Range::nonNegative(m.box.size.z, "m"));
+  a.fieldZMax = r.number("analysis.field_z_max", 0, Range::nonNegative(m.box.size.z, "m (0 = box height)"));
+  a.voidBin = r.number("analysis.void_bin", 0, Range::nonNegative(m.box.size.z, "m (0 = 2 small diameters)"));
+  if (a.field == FieldMode::PhaseLocked && m.vibration.frequency <= 0)
+    throw r.error("analysis.velocity_field", "\"sampled\" or \"none\" without vibration", "a phase-locked field needs a vibration frequency");
+}
+
+void addIntruderParticle(SceneReader& r, Model& m, State& st) {
+  if (!m.intruder.enabled) return;
+  const Species& sp = m.species[m.intruder.species];
+  for (int i = 0; i < st.nParticles; ++i)
+    if (norm(st.position[i] - m.intruder.position) < sp.radius + st.radius[i])
+      throw r.error("intruder.position", "a position above the bed", "the intruder overlaps particle " + std::to_string(st.id[i]) + " of the initial packing");
+  appendParticle(st, m.intruder.position, sp.radius, sp.density, m.intruder.species, false);
+  m.species[m.intruder.species].count = 1;
+}
+
 }  // namespace
 
 PairParameters derivePair(double kn, double ktGiven, double en, double et, double mu) {
@@ -248,8 +304,9 @@ Compiled compileScene(const Scene& scene) {
   m.seed = static_cast<unsigned long long>(r.integer("scene.seed", 1, Range::closed(0, 2147483647)));
 
   readSpecies(r, m);
-  readContacts(r, m);
   readBox(r, m);
+  readIntruderSpecies(r, m);
+  readContacts(r, m);
   readVibration(r, m);
 
   const std::string scheme = r.choice("time.integrator", "first-order", {"first-order", "verlet"});
@@ -262,7 +319,8 @@ Compiled compileScene(const Scene& scene) {
   m.gasTimeStep = m.gas.enabled ? m.gas.timeStep : 0;
 
   double rMaxAll = 0, rMinAll = 1e300;
-  for (const Species& s : m.species) rMaxAll = std::max(rMaxAll, s.radiusMax), rMinAll = std::min(rMinAll, s.radiusMin);
+  for (int k = 0; k < m.nSpecies; ++k)  // the skin follows the small particles, not the intruder
+    if (!m.isIntruder(k)) rMaxAll = std::max(rMaxAll, m.species[k].radiusMax), rMinAll = std::min(rMinAll, m.species[k].radiusMin);
   const double skin = r.number("neighbor.skin", 0, Range::nonNegative(10 * rMaxAll, "m (0 = automatic)"));
   m.sortEveryRebuilds = r.integer("neighbor.sort_every", 20, Range::closed(0, 1e6));
   m.maxOverlapLimit = r.number("check.max_overlap", 0.05, Range::closed(1e-4, 0.5, "fraction of d"));
@@ -273,6 +331,7 @@ Compiled compileScene(const Scene& scene) {
   pack.candidates = r.integer("packing.candidates", 32, Range::closed(1, 256));
   m.settleTime = r.number("packing.settle_time", 0.0, Range::nonNegative(100, "s"));
   const double vibStart = r.number("vibration.start_time", 0.0, Range::nonNegative(1e6, "s"));
+  readAnalysis(r, m);
   r.checkAllKeysUsed();
 
   if (m.vibration.amplitude > 0 && 2 * m.vibration.amplitude > m.box.size.z)
@@ -287,6 +346,7 @@ Compiled compileScene(const Scene& scene) {
   // that a fast vibrated bed of small particles does not rebuild its lists every few steps
   m.neighborSkin = skin > 0 ? skin
                             : std::max(0.2 * rMaxAll, 50.0 * m.vibration.amplitude * m.vibration.omega() * m.particleTimeStep);
+  if (m.intruder.enabled && m.intruder.moveSkin == 0) m.intruder.moveSkin = 2 * m.neighborSkin;
 
   const int failed = depositParticles(m, pack, st);
   if (failed > 0) {
@@ -296,6 +356,7 @@ Compiled compileScene(const Scene& scene) {
                   std::to_string(failed) + " of " + std::to_string(total) + " particles do not fit in the box (" +
                       formatNumber(m.box.size.x) + " x " + formatNumber(m.box.size.y) + " x " + formatNumber(m.box.size.z) + " m)");
   }
+  addIntruderParticle(r, m, st);
   // the run starts settling at t = -settle_time; the vibration starts at vibration.start_time >= 0
   m.vibration.startTime = vibStart;
   st.time = -m.settleTime;

@@ -1,0 +1,188 @@
+// Velocity-field analysis (thesis §3.4.2 table 3.1, §5.6.2 eq. 5.2) and impact analysis (§6.4,
+// table 6.2) of `vibrobed run`, sampled while the run goes and written at its end.
+#include "app/scene_analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "sim/analysis/velocity_field.h"
+#include "sim/dem/intruder.h"
+
+namespace vibrobed::app {
+
+namespace {
+
+constexpr int kWindowPixels = 32;  // the window grid of the PIV code, 32 px per window side
+
+std::string row(const char* fmt, std::initializer_list<double> values) {
+  std::string out;
+  char buf[48];
+  for (double v : values) {
+    std::snprintf(buf, sizeof buf, fmt, v);
+    out += (out.empty() ? "" : ",") + std::string(buf);
+  }
+  return out + "\n";
+}
+
+}  // namespace
+
+FieldAnalysis::FieldAnalysis(const sim::Model& model) {
+  const sim::AnalysisSettings& a = model.analysis;
+  if (a.field == sim::FieldMode::None) return;
+  enabled_ = true;
+  mapping_.pixelsPerMeter = kWindowPixels / a.fieldWindow;
+  mapping_.width = int(std::ceil(model.box.size.x * mapping_.pixelsPerMeter - 1e-6));
+  mapping_.height = int(std::ceil(model.box.size.z * mapping_.pixelsPerMeter - 1e-6));
+  mapping_.xLeft = 0;
+  mapping_.zTop = mapping_.height / mapping_.pixelsPerMeter;
+  sim::PivOptions o;
+  o.windowSize = kWindowPixels;
+  o.overlap = a.fieldOverlap;
+  grid_ = sim::pivWindowGrid(mapping_.width, mapping_.height, o);
+  tolerance_ = 0.5 * model.particleTimeStep;
+  if (a.field == sim::FieldMode::PhaseLocked) {
+    // the same phase every cycle: t = start + k / f, the first one at or after field_start
+    spacing_ = 1.0 / model.vibration.frequency;
+    const double t0 = model.vibration.startTime;
+    next_ = t0 + std::ceil((std::max(a.fieldStart, t0) - t0) / spacing_ - 1e-9) * spacing_;
+  } else {
+    spacing_ = a.fieldInterval;
+    next_ = a.fieldStart;
+  }
+}
+
+void FieldAnalysis::afterStep(const sim::Model& model, const sim::State& state) {
+  if (!enabled_ || state.time < next_ - tolerance_) return;
+  capture(model, state);
+  next_ += spacing_;
+}
+
+void FieldAnalysis::capture(const sim::Model& model, const sim::State& state) {
+  const sim::ParticleLayer layer = model.analysis.frontLayer ? sim::ParticleLayer::Front : sim::ParticleLayer::Depth;
+  sim::ParticleSnapshot now = sim::takeSnapshot(state);
+  if (model.analysis.field == sim::FieldMode::Sampled) {
+    // instantaneous velocities: the displacement over 1 s at the current velocity (box frame)
+    sim::ParticleSnapshot ahead = now;
+    ahead.time += 1.0;
+    for (int i = 0; i < state.nParticles; ++i)
+      if (state.invMass[i] > 0) ahead.position[state.id[i]] += state.velocity[i];
+    velocity_.add(sim::particleField(model, now, ahead, mapping_, grid_, layer));
+    flux_.add(sim::particleField(model, now, ahead, mapping_, grid_, layer, true));
+    return;
+  }
+  if (havePrevious_) {
+    velocity_.add(sim::particleField(model, previous_, now, mapping_, grid_, layer));
+    flux_.add(sim::particleField(model, previous_, now, mapping_, grid_, layer, true));
+  }
+  previous_ = std::move(now);
+  havePrevious_ = true;
+}
+
+std::vector<uint8_t> FieldAnalysis::analysedWindows(const sim::Model& model) const {
+  const sim::VelocityGrid v = velocity_.mean();
+  const std::vector<double> particles = velocity_.meanWeight();
+  const double full = particles.empty() ? 0.0 : *std::max_element(particles.begin(), particles.end());
+  const double zMax = model.analysis.fieldZMax > 0 ? model.analysis.fieldZMax : model.box.size.z;
+  std::vector<uint8_t> mask(v.size(), 0);
+  for (size_t k = 0; k < v.size(); ++k)
+    mask[k] = v.valid[k] && full > 0 && particles[k] >= 0.25 * full && v.z[k] >= model.analysis.fieldZMin && v.z[k] <= zMax;
+  return mask;
+}
+
+void FieldAnalysis::write(const sim::Model& model, const std::string& dir, JsonObject& summary) const {
+  if (!enabled_) return;
+  sim::VelocityGrid v = velocity_.mean(), f = flux_.mean();
+  const std::vector<uint8_t> mask = analysedWindows(model);
+  v.valid = mask;
+  f.valid = mask;
+  sim::writeVelocityGridCsv(dir + "/velocity_field.csv", v);
+  sim::writeVelocityGridCsv(dir + "/flux_field.csv", f);
+  const sim::CumulativeHistogram hx = sim::cumulativeHistogram(v.vx, 40, &mask);
+  const sim::CumulativeHistogram hz = sim::cumulativeHistogram(v.vz, 40, &mask);
+  sim::writeHistogramCsv(dir + "/histogram_vx.csv", hx);
+  sim::writeHistogramCsv(dir + "/histogram_vz.csv", hz);
+  int windows = 0;
+  for (uint8_t m : mask) windows += m;
+  summary.add("field_mode", model.analysis.field == sim::FieldMode::PhaseLocked ? "phase-locked" : "sampled");
+  summary.add("field_samples", velocity_.fields());
+  summary.add("field_windows", windows);
+  summary.add("convection_vx_p10", hx.p10);
+  summary.add("convection_vx_p90", hx.p90);
+  summary.add("convection_vz_p10", hz.p10);
+  summary.add("convection_vz_p90", hz.p90);
+  summary.add("convection_strength", hz.p90 - hz.p10);  // table 3.1: the 10-90 % range of v_z
+  summary.add("field_rms", sim::spatialRms(v.vx, v.vz, &mask));  // eq. 5.2
+  summary.add("flux_rms", sim::spatialRms(f.vx, f.vz, &mask));
+  std::fprintf(stderr, "vibrobed: velocity field over %d samples, %d windows: v_z 10-90 %% range %.4g m/s, RMS %.4g m/s\n",
+               velocity_.fields(), windows, hz.p90 - hz.p10, sim::spatialRms(v.vx, v.vz, &mask));
+}
+
+ImpactAnalysis::ImpactAnalysis(const sim::Model& model) {
+  if (!model.intruder.enabled) return;
+  enabled_ = true;
+  double rSmall = 0;
+  for (int s = 0; s < model.nSpecies; ++s)
+    if (!model.isIntruder(s)) rSmall = std::max(rSmall, model.species[s].radius);
+  bin_ = model.analysis.voidBin > 0 ? model.analysis.voidBin : 4 * rSmall;
+  csv_ = "t,x,z,vx,vz,depth,void_depth,open,closed,lid_z\n";
+}
+
+void ImpactAnalysis::afterStep(const sim::Model& model, const sim::State& state) {
+  if (!enabled_ || !state.intruderReleased || state.time < next_ - 0.5 * model.particleTimeStep) return;
+  next_ = state.time + model.outputInterval;
+  const int I = sim::findIntruder(model, state);
+  if (I < 0) return;
+  const double R = state.radius[I];
+  if (tracker_.empty()) {
+    // the bed at the release: bulk solids fraction (upper quartile of the filled bins across the
+    // whole width) and its surface (top of the highest bin holding half of it)
+    const std::vector<double> f = sim::columnSolidsFraction(model, state, 0.5 * model.box.size.x, model.box.size.x, bin_);
+    std::vector<double> filled;
+    for (double x : f)
+      if (x > 0.05) filled.push_back(x);
+    std::sort(filled.begin(), filled.end());
+    const double bulk = filled.empty() ? 0.0 : filled[filled.size() * 3 / 4];
+    threshold_ = 0.5 * bulk;
+    surface_ = 0;
+    for (size_t k = 0; k < f.size(); ++k)
+      if (f[k] >= threshold_ && threshold_ > 0) surface_ = (k + 1) * bin_;
+    tracker_.emplace_back(surface_, bin_);
+    speed_ = sim::norm(state.velocity[I]);
+  }
+  const sim::Vec3 p = state.position[I], v = state.velocity[I];
+  const std::vector<double> column = sim::columnSolidsFraction(model, state, p.x, R, bin_);
+  const sim::VoidState s = sim::measureVoid(column, bin_, p.z + R, surface_, threshold_);
+  tracker_.front().add(state.time, p.z, R, s);
+  csv_ += row("%.9g", {state.time, p.x, p.z, v.x, v.z, surface_ - p.z, s.depth, double(s.open), double(s.closed),
+                       s.closed ? s.lidZ : 0.0});
+  ++rows_;
+}
+
+void ImpactAnalysis::write(const sim::Model& model, const std::string& dir, JsonObject& summary) const {
+  if (!enabled_) return;
+  writeFileAtomically(dir + "/trajectory.csv", csv_);
+  summary.add("intruder_radius", model.species[model.intruder.species].radius);
+  summary.add("impact_speed", speed_);
+  summary.add("gravity", -model.gravity.z);
+  summary.add("trajectory_rows", rows_);
+  summary.add("void_bin", bin_);
+  summary.add("bed_surface", surface_);
+  summary.add("void_threshold", threshold_);
+  const sim::VoidCollapseTracker* t = tracker();
+  summary.add("collapse_detected", t && t->collapsed());
+  if (!t) return;
+  summary.add("impact_time", t->impactTime());
+  summary.add("void_depth_max", t->maxVoidDepth());
+  if (t->collapsed()) {
+    summary.add("z_c", t->collapseDepth());
+    summary.add("t_c", t->collapseTime());
+    summary.add("t_c_close", t->closeTime());
+    std::fprintf(stderr, "vibrobed: impact at %.3g m/s: void %.4g m deep, collapse at z_c = %.4g m below the surface, %.4g s after the impact\n",
+                 speed_, t->maxVoidDepth(), t->collapseDepth(), t->collapseTime());
+  } else {
+    std::fprintf(stderr, "vibrobed: impact at %.3g m/s: void %.4g m deep, no collapse detected\n", speed_, t->maxVoidDepth());
+  }
+}
+
+}  // namespace vibrobed::app

@@ -1,0 +1,120 @@
+// Label `long` (docs/validation.md): the S5-S7 trends of thesis ch. 3, 5 and 6 at reduced size,
+// every point of a series a child `vibrobed run` at one thread, the points of a series at once.
+// Outputs stay in <build>/tests/long_runs/ (frames included) for docs/validation.md.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+double number(const std::string& json, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(json, m, std::regex("\"" + key + "\": (-?[0-9.eE+-]+)"))) return NAN;
+  return std::stod(m[1]);
+}
+
+struct Point {
+  std::string label, args;
+};
+
+// runs the points concurrently (nice, one thread each); returns their summary.json texts
+std::vector<std::string> runSeries(const std::string& series, const std::string& preset, const std::string& common,
+                                   const std::vector<Point>& points) {
+  const fs::path root = fs::current_path() / "long_runs" / series;
+  fs::create_directories(root);
+  std::string script = "(";
+  for (const Point& p : points) {
+    fs::remove_all(root / p.label);
+    script += " nice " + std::string(VIBROBED_BINARY) + " run " + preset + " --quiet --threads 1 --out " +
+              (root / p.label).string() + " " + common + " " + p.args + " > " + (root / (p.label + ".log")).string() + " 2>&1 &";
+  }
+  script += " wait)";
+  std::printf("%s\n", script.c_str());
+  EXPECT_EQ(std::system(script.c_str()), 0);
+  std::vector<std::string> out;
+  for (const Point& p : points) {
+    out.push_back(readFile(root / p.label / "summary.json"));
+    EXPECT_NE(out.back().find("\"status\": \"completed\""), std::string::npos) << p.label << ": " << readFile(root / (p.label + ".log"));
+  }
+  return out;
+}
+
+// S5 at half width (72.5 mm between the rough walls) and 3,000 beads (2,250 + 750, a bed ~15 d
+// high), 2.5 s with the last 1.7 s averaged (thesis: 145 mm, 20,000 beads, 400 cycles)
+TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
+  const std::string common =
+      "--set 'box.size=[0.0772,0.015,0.2]' --set box.rough_walls.height=0.2 --set species[0].count=2250 "
+      "--set species[1].count=750 --set 'gas.cells=[15,1,40]' --set time.end=2.5 --set analysis.field_start=0.8 --frames 3";
+  const std::vector<double> f = {20, 30, 40, 50};
+  std::vector<Point> points;
+  for (double x : f) points.push_back({"f" + std::to_string(int(x)), "--set vibration.frequency=" + std::to_string(x)});
+  const std::vector<std::string> s = runSeries("convection", "convection", common, points);
+  const double thesis[] = {80e-3, 26e-3, 15e-3, 4.5e-3};  // table 3.1 (experiments): 90 % - 10 %
+  std::vector<double> strength;
+  for (size_t k = 0; k < f.size(); ++k) {
+    strength.push_back(number(s[k], "convection_strength"));
+    std::printf("S5 %g Hz, Gamma 9.1: v_z 10 %% %.4g, 90 %% %.4g m/s, range %.4g m/s (thesis table 3.1: %.3g m/s), %g fields, %g windows\n",
+                f[k], number(s[k], "convection_vz_p10"), number(s[k], "convection_vz_p90"), strength[k], thesis[k],
+                number(s[k], "field_samples"), number(s[k], "field_windows"));
+  }
+  for (size_t k = 1; k < f.size(); ++k) EXPECT_LT(strength[k], strength[k - 1]) << f[k] << " Hz vs " << f[k - 1] << " Hz";
+}
+
+// S6 at 30 mm width and 4,000 beads (a bed ~2 cm high), 2.5 s with the last 1.8 s averaged at
+// 25 Hz (thesis: 150 mm, 156,000 beads, 16 s averaged)
+TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
+  const std::string common =
+      "--set 'box.size=[0.03,0.00609,0.09]' --set species[0].count=4000 --set 'gas.cells=[10,1,22]' --set time.end=2.5 "
+      "--set analysis.field_start=0.7 --set analysis.field_z_max=0.06 --frames 3";
+  const std::vector<double> gamma = {0, 0.5, 1, 2};
+  std::vector<Point> points;
+  for (double g : gamma) points.push_back({"gamma" + std::to_string(g).substr(0, 3), "--set vibration.gamma=" + std::to_string(g)});
+  const std::vector<std::string> s = runSeries("gas_vibro", "gas-vibro", common, points);
+  const double thesis[] = {0.160, 0.169, 0.177, 0.220};  // table 5.4, 10 Hz (none, 0.5, 1, 2)
+  std::vector<double> rms;
+  for (size_t k = 0; k < gamma.size(); ++k) {
+    rms.push_back(number(s[k], "field_rms"));
+    std::printf("S6 10 Hz, Gamma %g: RMS velocity %.4g m/s (thesis table 5.4: %.3g), RMS flux %.4g m/s, %g fields, %g windows\n",
+                gamma[k], rms[k], thesis[k], number(s[k], "flux_rms"), number(s[k], "field_samples"), number(s[k], "field_windows"));
+  }
+  for (size_t k = 2; k < gamma.size(); ++k) EXPECT_GT(rms[k], rms[k - 1]) << "Gamma " << gamma[k] << " vs " << gamma[k - 1];
+}
+
+// S7 with r = 0.5 mm beads (thesis: 250 um) in a 50 mm wide box, a bed ~6 cm high, the 15 mm sphere
+TEST(ScenePresetsLong, CollapseDepthGrowsWithImpactSpeed) {
+  const std::string common =
+      "--set 'box.size=[0.05,0.004,0.13]' --set species[0].radius=0.5e-3 --set species[0].radius_sigma=0.025e-3 "
+      "--set species[0].count=14000 --set 'intruder.position=[0.025,0.002,0.12]' --set 'gas.cells=[33,1,87]' "
+      "--set packing.settle_time=0.04 --set time.end=0.1 --fps 250";
+  const std::vector<double> v = {1.0, 2.0, 3.0};
+  std::vector<Point> points;
+  for (double x : v) points.push_back({"v" + std::to_string(x).substr(0, 3), "--set 'intruder.velocity=[0,0,-" + std::to_string(x) + "]'"});
+  const std::vector<std::string> s = runSeries("impact", "impact", common, points);
+  std::vector<double> zc;
+  for (size_t k = 0; k < v.size(); ++k) {
+    zc.push_back(number(s[k], "z_c"));
+    std::printf("S7 v0 = %g m/s: void %.4g m deep, z_c = %.4g m, t_c = %.4g s, t_c,close = %.4g s (bed surface %.4g m)\n", v[k],
+                number(s[k], "void_depth_max"), zc[k], number(s[k], "t_c"), number(s[k], "t_c_close"), number(s[k], "bed_surface"));
+  }
+  for (size_t k = 0; k < v.size(); ++k) EXPECT_TRUE(std::isfinite(zc[k])) << "no collapse detected at " << v[k] << " m/s";
+  for (size_t k = 1; k < v.size(); ++k) EXPECT_GT(zc[k], zc[k - 1]) << v[k] << " m/s vs " << v[k - 1] << " m/s";
+}
+
+}  // namespace

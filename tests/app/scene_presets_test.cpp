@@ -1,0 +1,110 @@
+// The S5-S7 test presets (assets/scenes/*-small.toml, thesis ch. 3, 5, 6) through the built binary:
+// each loads and runs as it is, and `vibrobed run` writes its analysis (app/scene_analysis.cpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// runs `vibrobed run PRESET --out DIR --quiet`, returns summary.json
+std::string runPreset(const std::string& preset, const fs::path& out, const std::string& extra = "") {
+  fs::remove_all(out);
+  const std::string log = out.string() + ".log";
+  const std::string cmd = std::string(VIBROBED_BINARY) + " run " + preset + " --quiet --threads 2 --out " + out.string() + " " + extra + " > " + log + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 0) << readFile(log);
+  std::printf("%s", readFile(log).c_str());
+  return readFile(out / "summary.json");
+}
+
+double number(const std::string& json, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(json, m, std::regex("\"" + key + "\": (-?[0-9.eE+-]+)"))) return NAN;
+  return std::stod(m[1]);
+}
+
+int csvRows(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  int n = -1;  // header
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') ++n;
+  return n;
+}
+
+fs::path outDir(const std::string& name) { return fs::temp_directory_path() / ("vibrobed_presets_" + std::to_string(::getpid())) / name; }
+
+TEST(ScenePresets, ConvectionSmallGivesAConvectionStrength) {
+  const fs::path out = outDir("convection");
+  fs::create_directories(out.parent_path());
+  const std::string s = runPreset("convection-small", out);
+  ASSERT_NE(s.find("\"status\": \"completed\""), std::string::npos) << s;
+  const double strength = number(s, "convection_strength"), p10 = number(s, "convection_vz_p10"), p90 = number(s, "convection_vz_p90");
+  std::printf("convection-small: %g phase-locked fields, v_z 10 %% %.4g m/s, 90 %% %.4g m/s, strength %.4g m/s over %g windows\n",
+              number(s, "field_samples"), p10, p90, strength, number(s, "field_windows"));
+  EXPECT_TRUE(std::isfinite(strength));
+  EXPECT_GT(strength, 0.0);
+  EXPECT_LT(strength, 1.0);  // a bed at Gamma = 9.1 does not convect at metres per second
+  EXPECT_GE(number(s, "field_samples"), 8);
+  EXPECT_GT(number(s, "field_windows"), 4);
+  EXPECT_GT(csvRows(out / "velocity_field.csv"), 4);
+  EXPECT_GT(csvRows(out / "histogram_vz.csv"), 10);
+}
+
+TEST(ScenePresets, GasVibroSmallGivesAnRms) {
+  const fs::path out = outDir("gas-vibro");
+  fs::create_directories(out.parent_path());
+  const std::string s = runPreset("gas-vibro-small", out);
+  ASSERT_NE(s.find("\"status\": \"completed\""), std::string::npos) << s;
+  const double rms = number(s, "field_rms"), flux = number(s, "flux_rms");
+  std::printf("gas-vibro-small: %g sampled fields, RMS velocity %.4g m/s, RMS flux %.4g m/s\n", number(s, "field_samples"), rms, flux);
+  EXPECT_TRUE(std::isfinite(rms));
+  EXPECT_GT(rms, 0.0);
+  EXPECT_LT(flux, rms);  // the flux is eps_s v (table 5.3 < table 5.4)
+  EXPECT_GE(number(s, "field_samples"), 9);
+  EXPECT_GT(csvRows(out / "flux_field.csv"), 4);
+}
+
+TEST(ScenePresets, ImpactSmallReportsATrajectory) {
+  const fs::path out = outDir("impact");
+  fs::create_directories(out.parent_path());
+  const std::string s = runPreset("impact-small", out);
+  ASSERT_NE(s.find("\"status\": \"completed\""), std::string::npos) << s;
+  const int rows = csvRows(out / "trajectory.csv");
+  std::printf("impact-small: %d trajectory rows, impact speed %.4g m/s, bed surface %.4g m, void up to %.4g m deep, z_c %.4g m, t_c %.4g s\n",
+              rows, number(s, "impact_speed"), number(s, "bed_surface"), number(s, "void_depth_max"), number(s, "z_c"), number(s, "t_c"));
+  EXPECT_GE(rows, 45);  // 1 ms rows over the 50 ms after the release
+  EXPECT_NEAR(number(s, "impact_speed"), 2.0, 0.05);
+  EXPECT_GT(number(s, "bed_surface"), 0.01);
+  EXPECT_GT(number(s, "void_depth_max"), 0.005);  // the sphere made a void
+  // the intruder went into the bed and was slowed by it
+  std::ifstream in(out / "trajectory.csv");
+  std::string line, last;
+  std::getline(in, line);
+  while (std::getline(in, line)) last = line;
+  double t, x, z, vx, vz;
+  ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf,%lf,%lf,%lf", &t, &x, &z, &vx, &vz), 5);
+  EXPECT_LT(z, number(s, "bed_surface"));
+  EXPECT_GT(vz, -2.0);
+}
+
+}  // namespace
