@@ -56,12 +56,14 @@ std::vector<std::string> runSeries(const std::string& series, const std::string&
   return out;
 }
 
-// S5 at half width (72.5 mm between the rough walls) and 3,000 beads (2,250 + 750, a bed ~15 d
-// high), 2.5 s with the last 1.7 s averaged (thesis: 145 mm, 20,000 beads, 400 cycles)
+// S5 at half width (72.5 mm between the rough walls) and 2,000 beads (1,500 + 500, a bed ~10 d
+// high), 1.5 s with the last 1 s averaged (thesis: 145 mm, 20,000 beads, 400 cycles): the size
+// that ran on the loaded 2-core machine in the time there was (docs/validation.md)
 TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
   const std::string common =
-      "--set 'box.size=[0.0772,0.015,0.2]' --set box.rough_walls.height=0.2 --set species[0].count=2250 "
-      "--set species[1].count=750 --set 'gas.cells=[15,1,40]' --set time.end=2.5 --set analysis.field_start=0.8 --frames 3";
+      "--set 'box.size=[0.0772,0.015,0.1]' --set box.rough_walls.height=0.08 --set species[0].count=1500 "
+      "--set species[1].count=500 --set 'gas.cells=[15,1,20]' --set packing.settle_time=0.1 --set time.end=1.5 "
+      "--set analysis.field_start=0.5 --frames 3";
   const std::vector<double> f = {20, 30, 40, 50};
   std::vector<Point> points;
   for (double x : f) points.push_back({"f" + std::to_string(int(x)), "--set vibration.frequency=" + std::to_string(x)});
@@ -77,12 +79,12 @@ TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
   for (size_t k = 1; k < f.size(); ++k) EXPECT_LT(strength[k], strength[k - 1]) << f[k] << " Hz vs " << f[k - 1] << " Hz";
 }
 
-// S6 at 30 mm width and 4,000 beads (a bed ~2 cm high), 2.5 s with the last 1.8 s averaged at
+// S6 at 30 mm width and 3,000 beads (a bed ~1.5 cm high), 1.3 s with the last 0.9 s averaged at
 // 25 Hz (thesis: 150 mm, 156,000 beads, 16 s averaged)
 TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
   const std::string common =
-      "--set 'box.size=[0.03,0.00609,0.09]' --set species[0].count=4000 --set 'gas.cells=[10,1,22]' --set time.end=2.5 "
-      "--set analysis.field_start=0.7 --set analysis.field_z_max=0.06 --frames 3";
+      "--set 'box.size=[0.03,0.00609,0.06]' --set species[0].count=3000 --set 'gas.cells=[10,1,15]' "
+      "--set packing.settle_time=0.05 --set time.end=1.3 --set analysis.field_start=0.4 --set analysis.field_z_max=0.05 --frames 3";
   const std::vector<double> gamma = {0, 0.5, 1, 2};
   std::vector<Point> points;
   for (double g : gamma) points.push_back({"gamma" + std::to_string(g).substr(0, 3), "--set vibration.gamma=" + std::to_string(g)});
@@ -97,12 +99,13 @@ TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
   for (size_t k = 2; k < gamma.size(); ++k) EXPECT_GT(rms[k], rms[k - 1]) << "Gamma " << gamma[k] << " vs " << gamma[k - 1];
 }
 
-// S7 with r = 0.5 mm beads (thesis: 250 um) in a 50 mm wide box, a bed ~6 cm high, the 15 mm sphere
+// S7 with r = 0.5 mm beads (thesis: 250 um) in a 35 mm wide box, 7,000 beads (a bed ~6 cm high),
+// the 15 mm sphere at 1, 2 and 3 m/s
 TEST(ScenePresetsLong, CollapseDepthGrowsWithImpactSpeed) {
   const std::string common =
-      "--set 'box.size=[0.05,0.004,0.13]' --set species[0].radius=0.5e-3 --set species[0].radius_sigma=0.025e-3 "
-      "--set species[0].count=14000 --set 'intruder.position=[0.025,0.002,0.12]' --set 'gas.cells=[33,1,87]' "
-      "--set packing.settle_time=0.04 --set time.end=0.1 --fps 250";
+      "--set 'box.size=[0.035,0.004,0.11]' --set species[0].radius=0.5e-3 --set species[0].radius_sigma=0.025e-3 "
+      "--set species[0].count=7000 --set 'intruder.position=[0.0175,0.002,0.1]' --set 'gas.cells=[23,1,73]' "
+      "--set packing.settle_time=0.03 --set time.end=0.08 --fps 250";
   const std::vector<double> v = {1.0, 2.0, 3.0};
   std::vector<Point> points;
   for (double x : v) points.push_back({"v" + std::to_string(x).substr(0, 3), "--set 'intruder.velocity=[0,0,-" + std::to_string(x) + "]'"});

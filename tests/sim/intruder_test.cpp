@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "sim/coupling/void_fraction.h"
 #include "sim/dem/intruder.h"
@@ -121,6 +123,59 @@ TEST(Intruder, HeldUntilReleaseThenGuidedAndNotCoupledToGas) {
   EXPECT_EQ(pw.start[I], pw.start[I + 1]);
   EXPECT_EQ(c.state.gas.dragCoefficient[I], 0.0);
   EXPECT_GT(pw.start[I == 0 ? 2 : 1] - pw.start[I == 0 ? 1 : 0], 0);
+}
+
+// the same bed (8 mm deep, so that the sphere fits without guides): no large sphere | the sphere as
+// an [intruder] | the sphere as an ordinary species (one cell size and skin from its radius);
+// particle-steps/s measured interleaved in one process
+TEST(Intruder, OwnListKeepsTheBedFast) {
+  const std::string bed = R"(
+[box]
+size = [0.03, 0.008, 0.05]
+[[species]]
+name = "beads"
+density = 1000
+radius = 0.5e-3
+radius_sigma = 0.05e-3
+count = 2500
+[contact]
+normal_stiffness = 20000.0
+)";
+  const std::string sphere = "radius = 3.75e-3\ndensity = 1400\n";
+  Compiled none = test::compileInline(bed);
+  Compiled own = test::compileInline(bed + "[intruder]\n" + sphere + "position = [0.015, 0.004, 0.045]\nguided = false\n");
+  Compiled plain = test::compileInline(bed + "[[species]]\nname = \"sphere\"\ncount = 0\n" + sphere);
+  test::addParticle(plain, {0.015, 0.004, 0.045}, {0, 0, 0}, 3.75e-3, 1);
+  Compiled* cases[3] = {&none, &own, &plain};
+  const char* names[3] = {"no sphere", "intruder list", "sphere as a species"};
+  Workspace work[3];
+  for (int c = 0; c < 3; ++c) {
+    // the sphere rests on the bed
+    const int I = cases[c]->state.nParticles - 1;
+    double top = 0;
+    for (int i = 0; i < I; ++i) top = std::max(top, cases[c]->state.position[i].z + cases[c]->state.radius[i]);
+    if (c > 0) cases[c]->state.position[I] = {0.015, 0.004, top + 3.75e-3 + 1e-5};
+    cases[c]->state.intruderReleased = true;  // released where it is, at rest
+    prepareWorkspace(cases[c]->model, cases[c]->state, work[c], 1);
+  }
+  double seconds[3] = {0, 0, 0};
+  long long steps[3] = {0, 0, 0};
+  for (int round = 0; round < 3; ++round)
+    for (int c = 0; c < 3; ++c) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < 300; ++k) step(cases[c]->model, cases[c]->state, work[c]);
+      seconds[c] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      steps[c] += 300;
+    }
+  double rate[3];
+  for (int c = 0; c < 3; ++c) {
+    rate[c] = double(steps[c]) * cases[c]->state.nParticles / seconds[c];
+    std::printf("%-20s %d particles, skin %.3g m, cell %.3g m: %.3g particle-steps/s (1 thread, measured under load)\n", names[c],
+                cases[c]->state.nParticles, cases[c]->model.neighborSkin, work[c].cells.cellSize, rate[c]);
+  }
+  std::printf("intruder list / no sphere %.2f, intruder list / sphere as a species %.2f\n", rate[1] / rate[0], rate[1] / rate[2]);
+  EXPECT_GT(rate[1], 1.25 * rate[2]);
+  EXPECT_GT(rate[1], 0.6 * rate[0]);
 }
 
 }  // namespace
