@@ -44,7 +44,7 @@ void computeParticleWeights(const Model& model, const std::vector<Vec3>& positio
   out.cell.clear();
   out.weight.clear();
   for (int p = 0; p < n; ++p) {
-    if (model.isIntruder(species[p])) {  // not coupled to the gas (thesis ch. 6): no volume, no drag
+    if (model.intruder.enabled && species[p] == model.intruder.species) {  // not coupled to the gas (thesis ch. 6): no volume, no drag
       out.start[p + 1] = static_cast<int>(out.cell.size());
       continue;
     }

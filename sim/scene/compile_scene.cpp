@@ -209,11 +209,14 @@ void readAnalysis(SceneReader& r, Model& m) {
   a.frontLayer = r.choice("analysis.field_layer", "front", {"front", "all"}) == "front";
   a.fieldStart = r.number("analysis.field_start", 0, Range::nonNegative(1e6, "s"));
   a.fieldInterval = r.number("analysis.field_interval", 0.04, Range::positive(1e6, "s"));
-  a.fieldWindow = r.number("analysis.field_window", 0.02, Range::positive(std::min(m.box.size.x, m.box.size.z), "m (<= box width and height)"));
+  a.fieldWindow = r.number("analysis.field_window", 0.02, Range::positive(100, "m"));
   a.fieldOverlap = r.number("analysis.field_overlap", 0.75, Range::closed(0, 0.9));
   a.fieldZMin = r.number("analysis.field_z_min", 0, Range::nonNegative(m.box.size.z, "m"));
   a.fieldZMax = r.number("analysis.field_z_max", 0, Range::nonNegative(m.box.size.z, "m (0 = box height)"));
   a.voidBin = r.number("analysis.void_bin", 0, Range::nonNegative(m.box.size.z, "m (0 = 2 small diameters)"));
+  const double fit = std::min(m.box.size.x, m.box.size.z);
+  if (a.field != FieldMode::None && a.fieldWindow > fit)
+    throw r.error("analysis.field_window", "(0, " + formatNumber(fit) + "] m", "the window is larger than the box width or height");
   if (a.field == FieldMode::PhaseLocked && m.vibration.frequency <= 0)
     throw r.error("analysis.velocity_field", "\"sampled\" or \"none\" without vibration", "a phase-locked field needs a vibration frequency");
 }
