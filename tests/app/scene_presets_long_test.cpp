@@ -80,23 +80,29 @@ TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
 }
 
 // S6 at 30 mm width and 3,000 beads (a bed ~1.5 cm high), 1.3 s with the last 0.9 s averaged at
-// 25 Hz (thesis: 150 mm, 156,000 beads, 16 s averaged)
+// 25 Hz (thesis: 150 mm, 156,000 beads, 16 s averaged), the mean of two packings per point
 TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
   const std::string common =
       "--set 'box.size=[0.03,0.00609,0.06]' --set species[0].count=3000 --set 'gas.cells=[10,1,15]' "
       "--set packing.settle_time=0.05 --set time.end=1.3 --set analysis.field_start=0.4 --set analysis.field_z_max=0.05 --frames 3";
   const std::vector<double> gamma = {0, 0.5, 1, 2};
+  // two packings (seeds) per point: at this size one run's RMS scatters by ~25 % (docs/validation.md)
   std::vector<Point> points;
-  for (double g : gamma) points.push_back({"gamma" + std::to_string(g).substr(0, 3), "--set vibration.gamma=" + std::to_string(g)});
+  for (int seed = 1; seed <= 2; ++seed)
+    for (double g : gamma)
+      points.push_back({"gamma" + std::to_string(g).substr(0, 3) + "_seed" + std::to_string(seed),
+                        "--set vibration.gamma=" + std::to_string(g) + " --set scene.seed=" + std::to_string(seed)});
   const std::vector<std::string> s = runSeries("gas_vibro", "gas-vibro", common, points);
   const double thesis[] = {0.160, 0.169, 0.177, 0.220};  // table 5.4, 10 Hz (none, 0.5, 1, 2)
   std::vector<double> rms;
-  for (size_t k = 0; k < gamma.size(); ++k) {
-    rms.push_back(number(s[k], "field_rms"));
-    std::printf("S6 10 Hz, Gamma %g: RMS velocity %.4g m/s (thesis table 5.4: %.3g), RMS flux %.4g m/s, %g fields, %g windows\n",
-                gamma[k], rms[k], thesis[k], number(s[k], "flux_rms"), number(s[k], "field_samples"), number(s[k], "field_windows"));
+  const size_t n = gamma.size();
+  for (size_t k = 0; k < n; ++k) {
+    const double a = number(s[k], "field_rms"), b = number(s[n + k], "field_rms");
+    rms.push_back(0.5 * (a + b));
+    std::printf("S6 10 Hz, Gamma %g: RMS velocity %.4g / %.4g m/s (seeds 1 / 2), mean %.4g (thesis table 5.4: %.3g); RMS flux %.4g / %.4g m/s\n",
+                gamma[k], a, b, rms[k], thesis[k], number(s[k], "flux_rms"), number(s[n + k], "flux_rms"));
   }
-  for (size_t k = 2; k < gamma.size(); ++k) EXPECT_GT(rms[k], rms[k - 1]) << "Gamma " << gamma[k] << " vs " << gamma[k - 1];
+  for (size_t k = 1; k < n; ++k) EXPECT_GT(rms[k], rms[k - 1]) << "Gamma " << gamma[k] << " vs " << gamma[k - 1];
 }
 
 // S7 with r = 0.5 mm beads (thesis: 250 um) in a 35 mm wide box, 7,000 beads (a bed ~6 cm high),
