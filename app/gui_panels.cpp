@@ -84,7 +84,17 @@ void controlsPanel(GuiSession& s) {
   else
     ImGui::TextDisabled("gas: vacuum (no gas stages run)");
   if (changed) s.pendingChanged = true;
-  if (!s.controlError.empty()) ImGui::TextColored({1, 0.35f, 0.3f, 1}, "%s", s.controlError.c_str());
+  // the stability guard: a refused change in red (the model kept its values), notices in amber
+  if (!s.controlError.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4{1, 0.35f, 0.3f, 1});
+    ImGui::TextWrapped("refused: %s", s.controlError.c_str());
+    ImGui::PopStyleColor();
+  }
+  if (!s.controlNotice.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4{1, 0.8f, 0.2f, 1});
+    ImGui::TextWrapped("%s", s.controlNotice.c_str());
+    ImGui::PopStyleColor();
+  }
 
   if (ImGui::TreeNode("needs a reset")) {
     for (size_t i = 0; i < s.resetCounts.size() && i < s.model.species.size(); ++i)

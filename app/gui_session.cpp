@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -13,6 +14,14 @@
 #include "sim/step.h"
 
 namespace vibrobed::app {
+
+namespace {
+std::string joinNotices(const std::vector<std::string>& notices) {
+  std::string out;
+  for (const std::string& n : notices) out += (out.empty() ? "" : "\n") + ("notice: " + n);
+  return out;
+}
+}  // namespace
 
 void GuiSession::load(const std::string& path, const std::vector<std::string>& overrides) {
   sim::Compiled compiled = loadAndCompile(path, overrides);
@@ -25,6 +34,7 @@ void GuiSession::load(const std::string& path, const std::vector<std::string>& o
   pendingChanged = false;
   heldGamma = model.vibration.gamma(-model.gravity.z);
   controlError.clear();
+  controlNotice = joinNotices(compiled.notices);
   banner.clear();
   resetCounts.clear();
   for (const sim::Species& s : model.species) resetCounts.push_back(s.count);
@@ -66,12 +76,14 @@ void GuiSession::applyPending() {
   if (!pendingChanged) return;
   pendingChanged = false;
   try {
-    sim::applyControls(pending, model, state);
+    controlNotice = joinNotices(sim::applyControls(pending, model, state));
     sim::prepareWorkspace(model, state, work, threads);
     controlError.clear();
+    if (!controlNotice.empty()) std::fprintf(stderr, "vibrobed gui: %s\n", controlNotice.c_str());
   } catch (const sim::SceneError& e) {
     controlError = e.what();
     pending = sim::currentControls(model);
+    std::fprintf(stderr, "vibrobed gui: refused: %s\n", controlError.c_str());
   }
 }
 

@@ -53,7 +53,8 @@ struct GuiSession {
   bool pendingChanged = false;
   bool holdGamma = false;
   double heldGamma = 0;
-  std::string controlError;             // last SceneError from applyControls
+  std::string controlError;             // last SceneError from applyControls (the change was refused)
+  std::string controlNotice;            // the stability guard's notices of the last load or change
 
   bool playing = true;
   int stepsPerFrame = 0;                // 0 = real-time budget

@@ -47,6 +47,7 @@ int runHeadless(const RunOptions& opt) {
   sim::prepareWorkspace(model, state, work, opt.threads);
   StatsWriter stats(out + "/stats.csv", model);
   RunAnalysis analysis(model);
+  for (const std::string& n : compiled.notices) std::fprintf(stderr, "vibrobed: notice: %s\n", n.c_str());
   std::fprintf(stderr, "vibrobed run %s: %d particles, dt = %.4g s (K_N = %.3g), %d sub-steps per DT, %s\n",
                model.name.c_str(), state.nParticles, model.particleTimeStep, model.stepsPerContact,
                model.particleStepsPerGasStep, model.gas.enabled ? "gas on" : "vacuum (no gas stages)");
@@ -98,6 +99,9 @@ int runHeadless(const RunOptions& opt) {
   summary.add("scene_file", model.sourcePath);
   summary.add("status", status);
   if (!diagnosis.empty()) summary.add("diagnosis", diagnosis);
+  std::string notices = "[";
+  for (const std::string& n : compiled.notices) notices += (notices.size() > 1 ? ", " : "") + jsonEscape(n);
+  summary.addRaw("notices", notices + "]");
   summary.add("particles", state.nParticles);
   summary.add("simulated_time", state.time);
   summary.add("steps", static_cast<long long>(p.steps));

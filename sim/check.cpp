@@ -1,5 +1,5 @@
 // Runtime checks after every gas step: NaN, overlap above the limit, particles escaping the box,
-// speeds no vibrated bed can reach (energy blow-up).
+// speeds no vibrated bed can reach (energy blow-up), gas mass of a closed box.
 #include "sim/check.h"
 
 #include <algorithm>
@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "sim/errors.h"
+#include "sim/gas/flow_solver.h"
 
 namespace vibrobed::sim {
 
@@ -34,9 +35,24 @@ std::string worstContact(const State& s, const Workspace& work) {
   return o.str();
 }
 
+bool closedGasBox(const GasModel& gas) {
+  for (const GasFaceCondition& c : gas.boundary)
+    if (c.type == GasBoundary::Inflow || c.type == GasBoundary::Pressure) return false;
+  return true;
+}
+
 }  // namespace
 
 void checkState(const Model& model, const State& state, const Workspace& work) {
+  // a closed box keeps its gas mass to round-off (flow_solver.cpp step 3); a drift means a bug or NaN
+  if (model.gas.enabled && closedGasBox(model.gas) && state.gas.initialMass > 0) {
+    const double change = gasMass(model, state) / state.gas.initialMass - 1;
+    if (!(std::fabs(change) <= kGasMassTolerance)) {
+      std::ostringstream o;
+      o << "gas mass of the closed box changed by " << change << " (limit " << kGasMassTolerance << ")";
+      throw Instability("gas_mass", "the whole box", state.time, o.str());
+    }
+  }
   if (work.maxOverlapRatio > model.maxOverlapLimit) {
     std::ostringstream o;
     o << "max overlap " << work.maxOverlapRatio << " d exceeds the limit " << model.maxOverlapLimit

@@ -6,6 +6,8 @@
 
 namespace vibrobed::sim {
 
+constexpr double kGasMassTolerance = 1e-8;  // relative gas-mass drift of a closed box that stops a run
+
 void checkState(const Model& model, const State& state, const Workspace& work);
 
 }  // namespace vibrobed::sim

@@ -7,6 +7,7 @@
 #include "sim/errors.h"
 #include "sim/coupling/drag.h"
 #include "sim/gas/compile_gas.h"
+#include "sim/guard.h"
 #include "sim/scene/compile_scene.h"
 
 namespace vibrobed::sim {
@@ -41,12 +42,12 @@ Controls currentControls(const Model& m) {
   return c;
 }
 
-void applyControls(const Controls& c, Model& model, State& state) {
+std::vector<std::string> applyControls(const Controls& c, Model& model, State& state) {
   const Controls now = currentControls(model);
   check(std::isfinite(c.frequency) && c.frequency >= 0 && c.frequency <= 1e4, "vibration.frequency", "[0, 1e4] Hz",
         "frequency out of range");
-  check(std::isfinite(c.amplitude) && c.amplitude >= 0 && 2 * c.amplitude <= model.box.size.z, "vibration.amplitude",
-        "[0, " + formatNumber(model.box.size.z / 2) + "] m", "the plate stroke 2A must fit in the box");
+  check(std::isfinite(c.amplitude) && c.amplitude >= 0 && c.amplitude <= 0.1, "vibration.amplitude", "[0, 0.1] m",
+        "amplitude out of range");
   check(c.friction >= 0 && c.friction <= 1000, "contact.friction", "[0, 1000]", "friction out of range");
   check(c.wallFriction >= 0 && c.wallFriction <= 1000, "contact.wall_friction", "[0, 1000]", "friction out of range");
   check(c.restitution > 0 && c.restitution <= 1, "contact.restitution_normal", "(0, 1]", "restitution out of range");
@@ -91,10 +92,12 @@ void applyControls(const Controls& c, Model& model, State& state) {
     }
     next.gasTimeStep = next.gas.enabled ? next.gas.timeStep : 0;
   }
-  if (pairsChange || wallsChange || gasChange) finalizeTimeStep(next, 0, "contact.normal_stiffness");
+  // the stability guard re-derives Delta t and DT and re-checks stroke and overlap (guard.h)
+  std::vector<std::string> notices = guardModel(next, GuardSource::Controls);
   // the gas restarts at rest relative to the box, hydrostatic at the new pressure
   if (gasChange && next.gas.enabled) initGasState(next, state);
   model = std::move(next);
+  return notices;
 }
 
 }  // namespace vibrobed::sim

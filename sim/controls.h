@@ -1,6 +1,9 @@
 // Controls: the values the GUI sliders and scripts change on a running simulation, and
 // applyControls, the only way a running Model changes (STYLE.md §8); it re-derives and re-checks.
 #pragma once
+#include <string>
+#include <vector>
+
 #include "sim/model.h"
 #include "sim/state.h"
 
@@ -20,9 +23,11 @@ struct Controls {
 Controls currentControls(const Model& model);
 
 // Applies the fields that differ from currentControls(model): the vibration keeps its phase
-// (startTime shifts), pair tables are re-derived (eqs. 2.7-2.9, 2.18) and Delta t follows
-// (eq. 2.20). Throws SceneError(key, allowed) and leaves model unchanged when a value is invalid.
-// The caller rebuilds its Workspace (prepareWorkspace) after a successful change.
-void applyControls(const Controls& controls, Model& model, State& state);
+// (startTime shifts), pair tables are re-derived (eqs. 2.7-2.9, 2.18), and the stability guard
+// (guard.h) re-derives Delta t (eq. 2.20) and DT and re-checks stroke and overlap. Throws
+// SceneError(key, allowed) and leaves model unchanged when a value is invalid or unsafe; returns
+// the guard's notices (automatic steps shortened, expected overlap). The caller rebuilds its
+// Workspace (prepareWorkspace) after a successful change.
+std::vector<std::string> applyControls(const Controls& controls, Model& model, State& state);
 
 }  // namespace vibrobed::sim

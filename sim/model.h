@@ -67,10 +67,13 @@ struct Model {
   double contactTime = 0;            // t_contact,n of the reference pair [s], eq. 2.18
   double gasTimeStep = 0;            // DT [s]; == particleTimeStep * particleStepsPerGasStep
   int particleStepsPerGasStep = 1;   // Delta t sub-steps inside each DT (fig. 2.13)
+  double requestedParticleStep = 0;  // time.particle_step as given [s]; 0 = automatic from K_N (guard.h)
 
   double neighborSkin = 0;           // Verlet skin [m], eq. 2.21
   int sortEveryRebuilds = 20;        // spatial re-sort of particle memory every N list builds
   double maxOverlapLimit = 0.05;     // checkState: overlap / d above this stops the run [-]
+  bool strictOverlap = false;        // guard: refuse (not warn) an expected overlap above 1 % of d
+  double bedHeight = 0;              // top of the packed mobile particles at compile time [m] (guard)
 
   bool tangentialHistory = true;     // false when every mu (pairs and walls) is 0
   double endTime = 0;                // simulated time of a run [s]

@@ -28,6 +28,8 @@ void compileGas(SceneReader& reader, Model& model) {
   gas.molarMass = reader.number("gas.molar_mass", 28.8e-3, Range::positive(1, "kg/mol"));
   gas.temperature = reader.number("gas.temperature", 293.15, Range::positive(1e4, "K"));
   gas.timeStep = reader.number("gas.time_step", 2.5e-5, Range::positive(1e-2, "s"));
+  gas.requestedTimeStep = gas.timeStep;
+  gas.timeStepGiven = reader.has("gas.time_step");
   gas.massDefectTolerance = reader.number("gas.tolerance", 1e-9, Range{0, 1e-3, true, false, ""});
   gas.maxPressureIterations = reader.integer("gas.max_iterations", 50, Range::closed(1, 1000));
   gas.minVoidFraction = reader.number("gas.min_void_fraction", 0.05, Range::closed(1e-3, 0.5));

@@ -43,7 +43,9 @@ struct GasModel {
   double initialPressure = 101325;  // p0 [Pa] at the bottom of the box at t = 0
   double densityPerPressure() const { return molarMass / (kGasConstant * temperature); }  // rho/p [s^2/m^2]
 
-  double timeStep = 2.5e-5;       // DT [s], flow-field update interval
+  double timeStep = 2.5e-5;       // DT [s], flow-field update interval (the guard may shorten it)
+  double requestedTimeStep = 2.5e-5;  // gas.time_step as given, or the default [s]
+  bool timeStepGiven = false;     // true: the guard refuses an unsafe DT instead of shortening it
   std::array<GasFaceCondition, 6> boundary{};  // indexed by GasFace
   DragClosure closure = DragClosure::ErgunWenYu;
   double massDefectTolerance = 1e-9;  // epsilon of eq. 2.38 [-]

@@ -9,6 +9,7 @@
 #include "sim/coupling/drag.h"
 #include "sim/dem/packing.h"
 #include "sim/gas/compile_gas.h"
+#include "sim/guard.h"
 
 namespace vibrobed::sim {
 
@@ -212,7 +213,7 @@ double shortestContactTime(const Model& m, bool smallest) {
 
 double minimumStepsPerContact(const Model& m) { return shortestContactTime(m, true) / m.particleTimeStep; }
 
-void finalizeTimeStep(Model& m, double requested, const std::string& key) {
+void finalizeTimeStep(Model& m, double requested, const std::string& key, std::vector<std::string>* notices) {
   m.contactTime = shortestContactTime(m, false);
   double dt = requested > 0 ? requested : m.contactTime / m.stepsPerContact;  // eq. 2.20
   const double limit = shortestContactTime(m, true) / kMinStepsPerContact;
@@ -220,10 +221,19 @@ void finalizeTimeStep(Model& m, double requested, const std::string& key) {
     if (requested > 0)
       throw SceneError("", key, 0, "<= " + formatNumber(limit) + " s",
                        "time step " + formatNumber(dt) + " s gives fewer than 5 steps per contact for the lightest pair");
+    if (notices)
+      notices->push_back("time.steps_per_contact: automatic dt shortened from " + formatNumber(dt) + " s to " +
+                         formatNumber(limit) + " s so that the lightest pair (smallest radius) gets 5 steps per contact");
     dt = limit;
   }
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw SceneError("", key, 0, "particles with a finite, non-zero contact time", "the particle step is " + formatNumber(dt) + " s");
   // fit a whole number of particle steps into each gas step DT (fig. 2.13)
   if (m.gasTimeStep > 0) {
+    if (m.gasTimeStep / dt > kMaxStepsPerGasStep)
+      throw SceneError("", "gas.time_step", 0, "<= " + formatNumber(kMaxStepsPerGasStep * dt) + " s",
+                       "more than " + formatNumber(kMaxStepsPerGasStep) + " particle steps of " + formatNumber(dt) +
+                           " s in one gas step");
     m.particleStepsPerGasStep = std::max(1, static_cast<int>(std::ceil(m.gasTimeStep / dt - 1e-9)));
     dt = m.gasTimeStep / m.particleStepsPerGasStep;
   } else {
@@ -266,6 +276,7 @@ Compiled compileScene(const Scene& scene) {
   const double skin = r.number("neighbor.skin", 0, Range::nonNegative(10 * rMaxAll, "m (0 = automatic)"));
   m.sortEveryRebuilds = r.integer("neighbor.sort_every", 20, Range::closed(0, 1e6));
   m.maxOverlapLimit = r.number("check.max_overlap", 0.05, Range::closed(1e-4, 0.5, "fraction of d"));
+  m.strictOverlap = r.boolean("check.strict_overlap", false);
 
   PackingOptions pack;
   readGluedWalls(r, m, st, pack);
@@ -275,18 +286,7 @@ Compiled compileScene(const Scene& scene) {
   const double vibStart = r.number("vibration.start_time", 0.0, Range::nonNegative(1e6, "s"));
   r.checkAllKeysUsed();
 
-  if (m.vibration.amplitude > 0 && 2 * m.vibration.amplitude > m.box.size.z)
-    throw r.error("vibration.amplitude", "<= " + formatNumber(m.box.size.z / 2) + " m", "the plate stroke 2A is larger than the box");
-  try {
-    finalizeTimeStep(m, requestedDt, "time.particle_step");
-  } catch (const SceneError& e) {
-    throw r.error(e.key, e.allowed, e.detail);
-  }
-
-  // automatic skin (eq. 2.21): 0.2 R_max, or what the plate speed covers in ~25 steps if more, so
-  // that a fast vibrated bed of small particles does not rebuild its lists every few steps
-  m.neighborSkin = skin > 0 ? skin
-                            : std::max(0.2 * rMaxAll, 50.0 * m.vibration.amplitude * m.vibration.omega() * m.particleTimeStep);
+  m.requestedParticleStep = requestedDt;
 
   const int failed = depositParticles(m, pack, st);
   if (failed > 0) {
@@ -296,6 +296,28 @@ Compiled compileScene(const Scene& scene) {
                   std::to_string(failed) + " of " + std::to_string(total) + " particles do not fit in the box (" +
                       formatNumber(m.box.size.x) + " x " + formatNumber(m.box.size.y) + " x " + formatNumber(m.box.size.z) + " m)");
   }
+  // bed height for the guard: the deposited top, or the solids settled at a packing fraction of
+  // 0.6 over the free floor if lower (the deposition is looser than a settled bed)
+  double top = 0, solids = 0;
+  for (int i = 0; i < st.nParticles; ++i)
+    if (st.invMass[i] > 0) {
+      top = std::max(top, st.position[i].z + st.radius[i]);
+      solids += 4.0 / 3.0 * M_PI * std::pow(st.radius[i], 3);
+    }
+  const double floor = (pack.regionHi.x - pack.regionLo.x) * (pack.regionHi.y - pack.regionLo.y);
+  m.bedHeight = floor > 0 ? std::min(top, solids / (0.6 * floor)) : top;
+
+  // the stability guard: time steps, plate stroke, expected overlap (sim/guard.h)
+  try {
+    c.notices = guardModel(m, GuardSource::Scene);
+  } catch (const SceneError& e) {
+    throw r.error(e.key, e.allowed, e.detail);
+  }
+
+  // automatic skin (eq. 2.21): 0.2 R_max, or what the plate speed covers in ~25 steps if more, so
+  // that a fast vibrated bed of small particles does not rebuild its lists every few steps
+  m.neighborSkin = skin > 0 ? skin
+                            : std::max(0.2 * rMaxAll, 50.0 * m.vibration.amplitude * m.vibration.omega() * m.particleTimeStep);
   // the run starts settling at t = -settle_time; the vibration starts at vibration.start_time >= 0
   m.vibration.startTime = vibStart;
   st.time = -m.settleTime;

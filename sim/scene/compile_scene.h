@@ -2,6 +2,7 @@
 // Pair parameters (eqs. 2.7-2.9, 2.18) and the time step (eq. 2.20) are derived here once.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "sim/model.h"
 #include "sim/scene/scene.h"
@@ -12,6 +13,7 @@ namespace vibrobed::sim {
 struct Compiled {
   Model model;
   State state;
+  std::vector<std::string> notices;  // what the stability guard adjusted or warns about (guard.h)
 };
 
 // Reads every key (SceneError on unknown / wrong type / out of range / impossible), builds the
@@ -29,13 +31,16 @@ double contactDuration(double normalStiffness, double restitution, double reduce
 // the truncated smallest radius of each species is used (the stability limit), else the mean.
 double shortestContactTime(const Model& model, bool smallest);
 
-// Re-derives pair tables and Delta t after a change of k_n / e / mu / species (applyControls,
-// compileScene). `requestedStep` 0 = automatic from K_N. Throws SceneError(key) if unstable.
-void finalizeTimeStep(Model& model, double requestedStep, const std::string& key);
+// Derives Delta t (eq. 2.20) after a change of k_n / e / mu / species or DT (guardModel).
+// `requestedStep` 0 = automatic from K_N, shortened with a notice when the lightest pair would get
+// fewer than 5 steps. Throws SceneError(key) if a requested step is unstable.
+void finalizeTimeStep(Model& model, double requestedStep, const std::string& key,
+                      std::vector<std::string>* notices = nullptr);
 
 // The smallest number of steps per contact any pair can see with the model's Delta t.
 double minimumStepsPerContact(const Model& model);
 
 constexpr double kMinStepsPerContact = 5.0;  // van der Hoef et al. (thesis §2.2.4)
+constexpr double kMaxStepsPerGasStep = 1e7;  // particle sub-steps per DT beyond which a scene is refused
 
 }  // namespace vibrobed::sim
