@@ -12,10 +12,13 @@
 namespace vibrobed::sim {
 
 namespace {
+// no "nan" or "inf" in a diagnosis: it goes into summary.json
 std::string particleWhere(const State& s, int i) {
   std::ostringstream o;
-  o << "particle " << s.id[i] << " at (" << s.position[i].x << ", " << s.position[i].y << ", " << s.position[i].z
-    << ") m";
+  const Vec3& x = s.position[i];
+  o << "particle " << s.id[i];
+  if (std::isfinite(x.x + x.y + x.z)) o << " at (" << x.x << ", " << x.y << ", " << x.z << ") m";
+  else o << " at a non-finite position";
   return o.str();
 }
 // the pair with the largest overlap / d, found only when the check has failed
@@ -53,18 +56,23 @@ void checkState(const Model& model, const State& state, const Workspace& work) {
       throw Instability("gas_mass", "the whole box", state.time, o.str());
     }
   }
-  if (work.maxOverlapRatio > model.maxOverlapLimit) {
+  // the peak since the last check: an overlap between two checks is not missed
+  const double overlap = std::max(work.maxOverlapRatio, work.peakOverlapRatio);
+  if (overlap > model.maxOverlapLimit) {
     std::ostringstream o;
-    o << "max overlap " << work.maxOverlapRatio << " d exceeds the limit " << model.maxOverlapLimit
+    o << "max overlap " << overlap << " d exceeds the limit " << model.maxOverlapLimit
       << " d (stiffer springs or a smaller time step needed)";
-    throw Instability("overlap", worstContact(state, work), state.time, o.str());
+    const std::string where = work.maxOverlapRatio > model.maxOverlapLimit
+                                  ? worstContact(state, work)
+                                  : "a contact between the last two checks (separated since; worst now: " + worstContact(state, work) + ")";
+    throw Instability("overlap", where, state.time, o.str());
   }
   const double vMax = work.speedLimit;
   for (int i = 0; i < state.nParticles; ++i) {
     const Vec3& x = state.position[i];
     const Vec3& v = state.velocity[i];
     if (!std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z))
-      throw Instability("nan", particleWhere(state, i), state.time, "position or velocity is not finite");
+      throw Instability("finite", particleWhere(state, i), state.time, "position or velocity is not finite");
     if (norm2(v) > vMax * vMax) {
       std::ostringstream o;
       o << "speed " << norm(v) << " m/s exceeds the bound " << vMax << " m/s (energy blow-up)";

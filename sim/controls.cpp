@@ -53,8 +53,8 @@ std::vector<std::string> applyControls(const Controls& c, Model& model, State& s
   check(c.restitution > 0 && c.restitution <= 1, "contact.restitution_normal", "(0, 1]", "restitution out of range");
   check(c.normalStiffness > 0 && c.normalStiffness <= 1e9, "contact.normal_stiffness", "(0, 1e9] N/m",
         "stiffness out of range");
-  check(std::isfinite(c.gasPressure) && c.gasPressure >= 0 && c.gasPressure <= 1e8, "gas.pressure", "[0, 1e8] Pa",
-        "gas pressure out of range");
+  check(std::isfinite(c.gasPressure) && (c.gasPressure == 0 || (c.gasPressure >= kMinGasPressure && c.gasPressure <= 1e8)),
+        "gas.pressure", "0 (vacuum) or [1, 1e8] Pa", "gas pressure out of range");
 
   Model next = model;
   Vibration& v = next.vibration;

@@ -18,7 +18,7 @@ struct SceneError : std::runtime_error {
 
 // A run that went unstable: which check failed, where (particle / cell) and when.
 struct Instability : std::runtime_error {
-  std::string check;  // e.g. "nan", "overlap", "energy", "gas_density", "gas_mass"
+  std::string check;  // "finite", "overlap", "energy", "escape", "gas_pressure", "gas_density", "gas_mass"
   std::string where;  // e.g. "particle 123 at (x, y, z)"
   double time = 0;    // simulated time [s]
   Instability(std::string check_, std::string where_, double time_, const std::string& detail);

@@ -17,6 +17,7 @@ namespace {
 
 constexpr double kPackedVoidFraction = 0.4;  // a settled bed (drag relaxation estimate)
 constexpr double kDenseVoidFraction = 0.35;  // interstitial speed U / eps of an inflow in a dense bed
+constexpr double kColumnImpactFactor = 2.0;  // landing column vs one bead, see the overlap estimate
 
 double sphereMass(double density, double radius) { return density * 4.0 / 3.0 * M_PI * radius * radius * radius; }
 
@@ -87,22 +88,23 @@ StabilityLimits stabilityLimits(const Model& m) {
   }
 
   // overlap: above Gamma = 1 the bed leaves the plate at up to A w and meets it coming back at up
-  // to A w, v = 2 A w; that compresses the bottom contact by v sqrt(m / k_n) (the impedance of a
-  // chain of springs, whatever the column above), plus the column's weight pressed with up to
-  // (1 + Gamma) g: m g (1 + Gamma) N_layers / k_n. The heaviest (largest) bead of each species.
+  // to A w, v = 2 A w. One bead landing at v compresses its contact by v sqrt(m / k_n); the beads
+  // of a landing column push on it, up to twice that (measured 1.8x on a 150-bead bed at Gamma =
+  // 11, tests/sim/guard_test.cpp). Plus the column's weight pressed with up to (1 + Gamma) g:
+  // m g (1 + Gamma) N_layers / k_n. Mean-size bead of each species.
   L.impactSpeed = gamma > 1 ? 2 * A * w : 0;
   for (int s = 0; s < m.nSpecies; ++s) {
     const Species& sp = m.species[s];
     if (sp.count == 0) continue;
-    const double r = sp.radiusMax, d = 2 * r, mass = sphereMass(sp.density, r);
+    const double r = sp.radius, d = 2 * r, mass = sphereMass(sp.density, r);
     double k = m.wallPairs[s].normalStiffness;
     for (int b = 0; b < m.nSpecies; ++b) k = std::min(k, m.pair(s, b).normalStiffness);
     const double layers = std::max(1.0, m.bedHeight / (2 * sp.radius));
     const double weight = mass * g * (1 + gamma) * layers;
-    const double overlap = (L.impactSpeed * std::sqrt(mass / k) + weight / k) / d;
+    const double overlap = (kColumnImpactFactor * L.impactSpeed * std::sqrt(mass / k) + weight / k) / d;
     L.expectedOverlap = std::max(L.expectedOverlap, overlap);
-    // W s^2 + v sqrt(m) s = 1 % d with s = 1/sqrt(k)
-    const double b = L.impactSpeed * std::sqrt(mass), c = kOverlapTarget * d;
+    // W s^2 + 2 v sqrt(m) s = 1 % d with s = 1/sqrt(k)
+    const double b = kColumnImpactFactor * L.impactSpeed * std::sqrt(mass), c = kOverlapTarget * d;
     const double root = weight > 0 ? (-b + std::sqrt(b * b + 4 * weight * c)) / (2 * weight) : (b > 0 ? c / b : 1e300);
     L.overlapSafeStiffness = std::max(L.overlapSafeStiffness, 1.0 / (root * root));
   }
@@ -123,7 +125,7 @@ std::vector<std::string> guardModel(Model& m, GuardSource source) {
                             formatNumber(L.gasStep) + " s of the explicit viscous term (nu = " +
                             formatNumber(gas.viscosity / (gas.densityPerPressure() * lowestGasPressure(gas))) +
                             " m^2/s) and advection (u ~ " + formatNumber(L.gasSpeedEstimate) + " m/s)";
-    if (gas.timeStepGiven && DT > L.gasStep * (1 + 1e-12)) {
+    if (gas.timeStepGiven && DT > L.gasStep * (1 + 1e-5)) {  // the printed (6-digit) limit is accepted
       if (!controls) throw refuse("gas.time_step", "<= " + formatNumber(L.gasStep) + " s", why);
       // which control can restore it: nu ~ 1/p (the viscous part), else the plate speed
       const double advection = L.gasSpeedEstimate * inverseSpacingSum(gas, 1);

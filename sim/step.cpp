@@ -46,6 +46,7 @@ void computeForces(const Model& model, State& state, Workspace& work, Clock::tim
   addContactForces(model, state, work);
   prof.contacts += since(t0);
   addWallForces(model, state, work);
+  work.peakOverlapRatio = std::max(work.peakOverlapRatio, work.maxOverlapRatio);  // checked every DT / 16 steps
   prof.walls += since(t0);
   if (model.gas.enabled) {
     addDragForces(model, state, work);  // eqs. 2.11-2.13 and -V grad p, held over the gas step
@@ -95,7 +96,10 @@ void step(const Model& model, State& state, Workspace& work) {
     ++prof.gasSteps;
   }
   // the gas step is the check interval; without gas every kCheckEvery particle steps
-  if (model.gas.enabled || state.step % kCheckEvery == 0) checkState(model, state, work);
+  if (model.gas.enabled || state.step % kCheckEvery == 0) {
+    checkState(model, state, work);
+    work.peakOverlapRatio = 0;
+  }
   prof.check += since(t0);
   prof.total += std::chrono::duration<double>(Clock::now() - start).count();
 }

@@ -58,6 +58,7 @@ struct Workspace {
   double speedLimit = 0;                        // [m/s] checkState's energy blow-up bound, set by prepareWorkspace
   bool forcesValid = false;                     // velocity Verlet: force holds F(t)
   double maxOverlapRatio = 0;                   // max delta / d of the last contact pass [-]
+  double peakOverlapRatio = 0;                  // max delta / d since the last checkState in step() [-]
   Profile profile;
   GasWorkspace gas;                             // gas solver scratch (empty when the gas is off)
 };

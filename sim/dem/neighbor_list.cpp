@@ -22,12 +22,25 @@ struct OldWall {
   Vec3 xi;
 };
 
+// cell of a coordinate in cell units, clamped in floating point (a far or non-finite position
+// lands in an edge cell; checkState reports it after the step)
+int clampedCell(double u, int n) {
+  if (!(u > 0)) return 0;
+  if (u >= n - 1) return n - 1;
+  return static_cast<int>(u);
+}
+
 void buildCells(const Model& model, const State& state, Workspace& work) {
   CellGrid& g = work.cells;
   double rMax = 0;
   for (int i = 0; i < state.nParticles; ++i) rMax = std::max(rMax, state.radius[i]);
-  const double reach = 2 * rMax + model.neighborSkin;
   const Vec3 L = model.box.size;
+  double reach = 2 * rMax + model.neighborSkin;
+  // cells of at least the reach; coarser when a box with few or tiny particles would need more
+  // than kMaxCells of them (a coarser grid finds the same pairs)
+  constexpr double kMaxCells = 5e7;
+  const double cells = (L.x / reach + 2) * (L.y / reach + 2) * (L.z / reach + 2);
+  if (cells > kMaxCells) reach *= std::cbrt(cells / kMaxCells) * 1.01;
   // particles may sit slightly outside the box (extra planes, overlap): pad by one cell
   g.cellSize = reach;
   g.origin = {-reach, -reach, -reach};
@@ -40,9 +53,7 @@ void buildCells(const Model& model, const State& state, Workspace& work) {
   const double inv = 1.0 / g.cellSize;
   for (int i = 0; i < state.nParticles; ++i) {
     const Vec3 p = state.position[i] - g.origin;
-    const int cx = std::clamp(static_cast<int>(p.x * inv), 0, g.nx - 1);
-    const int cy = std::clamp(static_cast<int>(p.y * inv), 0, g.ny - 1);
-    const int cz = std::clamp(static_cast<int>(p.z * inv), 0, g.nz - 1);
+    const int cx = clampedCell(p.x * inv, g.nx), cy = clampedCell(p.y * inv, g.ny), cz = clampedCell(p.z * inv, g.nz);
     g.cellOf[i] = (cz * g.ny + cy) * g.nx + cx;
     ++g.cellStart[g.cellOf[i] + 1];
   }

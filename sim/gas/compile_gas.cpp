@@ -24,9 +24,12 @@ void compileGas(SceneReader& reader, Model& model) {
   gas = GasModel{};
   const bool enabled = reader.boolean("gas.enabled", reader.has("gas"));
   gas.initialPressure = reader.number("gas.pressure", 101325, Range::closed(0, 1e8, "Pa"));
-  gas.viscosity = reader.number("gas.viscosity", 1.8e-5, Range::positive(1, "Pa s"));
-  gas.molarMass = reader.number("gas.molar_mass", 28.8e-3, Range::positive(1, "kg/mol"));
-  gas.temperature = reader.number("gas.temperature", 293.15, Range::positive(1e4, "K"));
+  // below 1 Pa the gas density underflows the solver's checks: 0 is the way to ask for vacuum
+  if (gas.initialPressure > 0 && gas.initialPressure < kMinGasPressure)
+    throw reader.error("gas.pressure", "0 (vacuum) or [1, 1e8] Pa", "pressure " + formatNumber(gas.initialPressure) + " Pa is not a gas");
+  gas.viscosity = reader.number("gas.viscosity", 1.8e-5, Range::closed(1e-7, 1, "Pa s"));
+  gas.molarMass = reader.number("gas.molar_mass", 28.8e-3, Range::closed(1e-4, 1, "kg/mol"));
+  gas.temperature = reader.number("gas.temperature", 293.15, Range::closed(1, 1e4, "K"));
   gas.timeStep = reader.number("gas.time_step", 2.5e-5, Range::positive(1e-2, "s"));
   gas.requestedTimeStep = gas.timeStep;
   gas.timeStepGiven = reader.has("gas.time_step");
@@ -42,6 +45,9 @@ void compileGas(SceneReader& reader, Model& model) {
   const std::vector<double> fallback = {std::fmax(1.0, std::round(L.x / 3.3e-4)), 1.0,
                                         std::fmax(1.0, std::round(L.z / 4.0e-4))};
   const std::vector<double> cells = reader.numbers("gas.cells", fallback, 3, Range::closed(1, 4096));
+  if (cells[0] * cells[1] * cells[2] > kMaxGasCells)
+    throw reader.error("gas.cells", "at most " + formatNumber(kMaxGasCells) + " cells in all",
+                       formatNumber(cells[0] * cells[1] * cells[2]) + " gas cells are more than the solver holds");
   for (int d = 0; d < 3; ++d) {
     if (cells[d] != std::floor(cells[d])) throw reader.error("gas.cells", "integers >= 1", "cell counts must be integers");
     gas.cells[d] = static_cast<int>(cells[d]);
@@ -54,6 +60,8 @@ void compileGas(SceneReader& reader, Model& model) {
     c.type = boundaryFromName(reader.choice(key, "wall", {"wall", "no-slip", "inflow", "pressure"}));
     c.inflowVelocity = reader.number(key + "_velocity", 0, Range::closed(0, 100, "m/s"));
     c.pressure = reader.number(key + "_pressure", 0, Range::closed(0, 1e8, "Pa"));
+    if (c.pressure > 0 && c.pressure < kMinGasPressure)
+      throw reader.error(key + "_pressure", "0 (hydrostatic) or [1, 1e8] Pa", "pressure " + formatNumber(c.pressure) + " Pa is not a gas");
     if (c.inflowVelocity != 0 && c.type != GasBoundary::Inflow)
       throw reader.error(key + "_velocity", "only with " + key + " = \"inflow\"", "velocity given for a non-inflow face");
     if (c.pressure != 0 && c.type != GasBoundary::Pressure)

@@ -9,4 +9,7 @@ namespace vibrobed::sim {
 // gas.enabled = false leaves the gas disabled (no grid, no stages).
 void compileGas(SceneReader& reader, Model& model);
 
+constexpr double kMaxGasCells = 4e6;   // nx ny nz beyond this are refused (memory of the solver)
+constexpr double kMinGasPressure = 1;  // [Pa]; lower non-zero pressures are refused
+
 }  // namespace vibrobed::sim

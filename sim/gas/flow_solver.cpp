@@ -269,7 +269,7 @@ void solveGas(const Model& model, State& state, Workspace& work) {
     for (int c = 0; c < nc; ++c) maxDefect = std::max(maxDefect, std::fabs(w.defect[c]) / (eps[c] * kappa * p[c]));
     if (iteration > 0 && maxDefect < gas.massDefectTolerance) break;  // one solve at least: implicit in p
     if (iteration >= gas.maxPressureIterations || !std::isfinite(maxDefect))
-      throw Instability("gas_pressure", "max mass defect " + std::to_string(maxDefect), state.time,
+      throw Instability("gas_pressure", std::isfinite(maxDefect) ? "max mass defect " + std::to_string(maxDefect) : "a non-finite mass defect", state.time,
                         "pressure iteration did not reach eq. 2.38 within " + std::to_string(iteration) + " iterations");
     w.triplets.clear();
     for (int c = 0; c < nc; ++c) w.triplets.emplace_back(c, c, eps[c] * kappa);
@@ -310,7 +310,7 @@ void solveGas(const Model& model, State& state, Workspace& work) {
     s.density[c] = massNew[c] / eps[c];
     s.pressure[c] = s.density[c] / kappa;
     if (!(s.density[c] > 0))
-      throw Instability("gas_density", "cell " + std::to_string(c), state.time, "gas density <= 0 or NaN");
+      throw Instability("gas_density", "cell " + std::to_string(c), state.time, "gas density <= 0 or not finite");
   }
   s.voidFractionOld = eps;
   s.pressureIterations = iteration;

@@ -38,8 +38,8 @@ void readSpecies(SceneReader& r, Model& m) {
     sp.name = r.text(k + "name", "species" + std::to_string(s));
     for (const Species& other : m.species)
       if (other.name == sp.name) throw r.error(k + "name", "unique names", "duplicate species name \"" + sp.name + "\"");
-    sp.density = r.number(k + "density", 2525, Range::positive(1e5, "kg/m^3"));
-    sp.radius = r.number(k + "radius", 55e-6, Range::positive(1.0, "m"));
+    sp.density = r.number(k + "density", 2525, Range::closed(1, 1e5, "kg/m^3"));
+    sp.radius = r.number(k + "radius", 55e-6, Range::closed(1e-7, 1.0, "m"));
     sp.radiusSigma = r.number(k + "radius_sigma", 0, Range::closed(0, 0.3 * sp.radius, "m (<= 0.3 radius)"));
     const double cut = r.number(k + "radius_truncation", 2.5, Range::closed(0.5, 4, "sigmas"));
     sp.radiusMin = sp.radius - cut * sp.radiusSigma;
@@ -147,10 +147,16 @@ void readGluedWalls(SceneReader& r, Model& m, State& st, PackingOptions& pack) {
   if (!r.has("box.rough_walls")) return;
   const std::vector<std::string> faces = r.texts("box.rough_walls.faces", {"x-", "x+", "y-", "y+"});
   const int s = speciesIndex(r, m, "box.rough_walls.species", r.text("box.rough_walls.species", m.species[0].name));
-  const double radius = r.number("box.rough_walls.radius", m.species[s].radius, Range::positive(1.0, "m"));
+  const double radius = r.number("box.rough_walls.radius", m.species[s].radius, Range::closed(1e-7, 1.0, "m"));
   const double spacing = r.number("box.rough_walls.spacing", 2 * radius, Range::closed(2 * radius, 1.0, "m (>= 2 radius)"));
   const double height = r.number("box.rough_walls.height", m.box.size.z, Range::positive(m.box.size.z, "m"));
   const Vec3 L = m.box.size;
+  double beads = 0;
+  for (const std::string& f : faces)
+    beads += std::max(1.0, std::floor((f[0] == 'x' ? L.y : L.x) / spacing + 1e-9)) * (std::floor((height - radius) / spacing + 1e-9) + 1);
+  if (beads > kMaxParticles)
+    throw r.error("box.rough_walls.spacing", "a spacing giving at most " + formatNumber(kMaxParticles) + " glued beads",
+                  formatNumber(beads) + " glued beads");
   for (const std::string& f : faces) {
     const bool isX = f[0] == 'x';
     const double across = isX ? L.y : L.x;  // the wall's horizontal extent
@@ -277,6 +283,18 @@ Compiled compileScene(const Scene& scene) {
   m.sortEveryRebuilds = r.integer("neighbor.sort_every", 20, Range::closed(0, 1e6));
   m.maxOverlapLimit = r.number("check.max_overlap", 0.05, Range::closed(1e-4, 0.5, "fraction of d"));
   m.strictOverlap = r.boolean("check.strict_overlap", false);
+
+  // sizes the arrays can hold: mobile beads, and neighbor cells of 2 R_max over the box
+  double total = 0;
+  for (const Species& s : m.species) total += s.count;
+  if (total > kMaxParticles)
+    throw r.error("species", "at most " + formatNumber(kMaxParticles) + " particles in all", formatNumber(total) + " particles");
+  const Vec3 L = m.box.size;
+  const double reach = 2 * rMaxAll;
+  const double neighborCells = (L.x / reach + 2) * (L.y / reach + 2) * (L.z / reach + 2);
+  if (neighborCells > kMaxNeighborCells)
+    throw r.error("box.size", "at most " + formatNumber(kMaxNeighborCells) + " cells of 2 R_max (" + formatNumber(reach) + " m)",
+                  "the box is too large for the particle size (" + formatNumber(neighborCells) + " neighbor cells)");
 
   PackingOptions pack;
   readGluedWalls(r, m, st, pack);
