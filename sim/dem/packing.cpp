@@ -61,8 +61,9 @@ int depositParticles(const Model& model, const PackingOptions& options, State& s
   const Vec3 L = model.box.size;
   ColumnGrid grid;
   grid.cell = 2 * rMax;
-  grid.nx = std::max(1, static_cast<int>(L.x / grid.cell));
-  grid.ny = std::max(1, static_cast<int>(L.y / grid.cell));
+  // columns of at least 2 R_max, at most 3000 per side (a wide box of tiny beads)
+  grid.nx = static_cast<int>(std::clamp(L.x / grid.cell, 1.0, 3000.0));
+  grid.ny = static_cast<int>(std::clamp(L.y / grid.cell, 1.0, 3000.0));
   grid.cell = std::max(L.x / grid.nx, L.y / grid.ny);
   grid.items.assign(grid.nx * grid.ny, {});
   for (int i = 0; i < state.nParticles; ++i) grid.items[grid.index(state.position[i].x, state.position[i].y)].push_back(i);

@@ -284,17 +284,11 @@ Compiled compileScene(const Scene& scene) {
   m.maxOverlapLimit = r.number("check.max_overlap", 0.05, Range::closed(1e-4, 0.5, "fraction of d"));
   m.strictOverlap = r.boolean("check.strict_overlap", false);
 
-  // sizes the arrays can hold: mobile beads, and neighbor cells of 2 R_max over the box
+  // the particles the arrays can hold (the neighbor and packing grids coarsen themselves)
   double total = 0;
   for (const Species& s : m.species) total += s.count;
   if (total > kMaxParticles)
     throw r.error("species", "at most " + formatNumber(kMaxParticles) + " particles in all", formatNumber(total) + " particles");
-  const Vec3 L = m.box.size;
-  const double reach = 2 * rMaxAll;
-  const double neighborCells = (L.x / reach + 2) * (L.y / reach + 2) * (L.z / reach + 2);
-  if (neighborCells > kMaxNeighborCells)
-    throw r.error("box.size", "at most " + formatNumber(kMaxNeighborCells) + " cells of 2 R_max (" + formatNumber(reach) + " m)",
-                  "the box is too large for the particle size (" + formatNumber(neighborCells) + " neighbor cells)");
 
   PackingOptions pack;
   readGluedWalls(r, m, st, pack);

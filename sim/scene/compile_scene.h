@@ -43,6 +43,5 @@ double minimumStepsPerContact(const Model& model);
 constexpr double kMinStepsPerContact = 5.0;  // van der Hoef et al. (thesis §2.2.4)
 constexpr double kMaxStepsPerGasStep = 1e6;  // particle sub-steps per DT beyond which a scene is refused
 constexpr double kMaxParticles = 5e6;        // mobile (and, separately, glued) particles of a scene
-constexpr double kMaxNeighborCells = 5e7;    // neighbor-list cells of 2 R_max over the box
 
 }  // namespace vibrobed::sim
