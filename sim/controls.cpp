@@ -51,7 +51,7 @@ std::vector<std::string> applyControls(const Controls& c, Model& model, State& s
   check(c.friction >= 0 && c.friction <= 1000, "contact.friction", "[0, 1000]", "friction out of range");
   check(c.wallFriction >= 0 && c.wallFriction <= 1000, "contact.wall_friction", "[0, 1000]", "friction out of range");
   check(c.restitution > 0 && c.restitution <= 1, "contact.restitution_normal", "(0, 1]", "restitution out of range");
-  check(c.normalStiffness > 0 && c.normalStiffness <= 1e9, "contact.normal_stiffness", "(0, 1e9] N/m",
+  check(c.normalStiffness >= 1e-6 && c.normalStiffness <= 1e9, "contact.normal_stiffness", "[1e-6, 1e9] N/m",
         "stiffness out of range");
   check(std::isfinite(c.gasPressure) && (c.gasPressure == 0 || (c.gasPressure >= kMinGasPressure && c.gasPressure <= 1e8)),
         "gas.pressure", "0 (vacuum) or [1, 1e8] Pa", "gas pressure out of range");

@@ -64,13 +64,17 @@ StabilityLimits stabilityLimits(const Model& m) {
   const double w = m.vibration.omega(), A = m.vibration.amplitude;
   const double gamma = g > 0 ? A * w * w / g : 0;
 
-  // gas: the momentum step is explicit in advection and viscous stress (flow_solver.cpp step 1);
-  // the shear mode of the viscous term is stable for nu DT sum_d 4/h_d^2 <= 2 (FTCS), upwind
-  // advection for DT sum_d |u|/h_d <= 1. Pressure and drag are implicit: no acoustic or drag limit.
+  // gas: the momentum step is explicit in advection and viscous stress (flow_solver.cpp step 1).
+  // FTCS: the shear mode is stable for nu DT sum_d 4/h_d^2 <= 2; the checkerboard mode of both
+  // components also carries the 1/3 grad div term, 4/3 nu, and is damped by the implicit pressure
+  // only when c DT / h >> 1, so the bound is 3/4 of the shear one (measured: nu = 1.5 m^2/s blows
+  // up at 0.97 x the shear bound x 0.835, runs at 0.95 x that). Upwind advection: DT sum_d
+  // |u|/h_d <= 1. Pressure and drag are implicit: no acoustic or drag-relaxation limit.
   const GasModel& gas = m.gas;
   if (gas.enabled) {
     const double rho = gas.densityPerPressure() * lowestGasPressure(gas);
-    L.gasViscousStep = rho / (2 * gas.viscosity * inverseSpacingSum(gas, 2));
+    L.gasShearModeStep = rho / (2 * gas.viscosity * inverseSpacingSum(gas, 2));
+    L.gasViscousStep = 0.75 * L.gasShearModeStep;
     L.gasSpeedEstimate = 2 * A * w + largestInflow(gas) / kDenseVoidFraction;
     L.gasStep = 1.0 / (1.0 / L.gasViscousStep + L.gasSpeedEstimate * inverseSpacingSum(gas, 1));
     double hMin = 1e300;

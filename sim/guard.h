@@ -13,7 +13,8 @@ namespace vibrobed::sim {
 struct StabilityLimits {
   double particleStep = 0;        // largest Delta t: 5 steps per contact of the lightest pair, eq. 2.20 [s]
   double gasStep = 0;             // largest DT of the explicit viscous + advection terms [s] (0 without gas)
-  double gasViscousStep = 0;      // viscous part alone: rho_min / (2 mu sum 1/h^2) [s]
+  double gasViscousStep = 0;      // viscous part alone: 3 rho_min / (8 mu sum_d 1/h_d^2) [s]
+  double gasShearModeStep = 0;    // the shear-mode bound rho_min / (2 mu sum 1/h^2) [s]; information
   double gasSpeedEstimate = 0;    // gas speed assumed for the advection part [m/s]
   double acousticCourant = 0;     // c DT / h_min [-]; information only (p is implicit)
   double dragRelaxationTime = 0;  // shortest tau_p = m / c of a particle in a packed bed (eps = 0.4) [s]

@@ -62,7 +62,7 @@ int speciesIndex(SceneReader& r, const Model& m, const std::string& key, const s
 }
 
 void readContacts(SceneReader& r, Model& m) {
-  const double kn = r.number("contact.normal_stiffness", 20.0, Range::positive(1e9, "N/m"));
+  const double kn = r.number("contact.normal_stiffness", 20.0, Range::closed(1e-6, 1e9, "N/m"));
   const double ktGiven = r.number("contact.tangential_stiffness", 0, Range::nonNegative(1e9, "N/m (0 = eq. 2.18)"));
   const Range unit = Range::closed(0, 1);
   ContactInput pp{r.number("contact.restitution_normal", 0.97, unit), r.number("contact.restitution_tangential", 0.33, unit),

@@ -44,11 +44,11 @@ bool hasNotice(const std::vector<std::string>& notices, const std::string& part)
   return false;
 }
 
-// rho / (2 mu sum 1/h^2) and the advection part with u = 2 A w, by hand
+// 3 rho / (8 mu sum 1/h^2) and the advection part with u = 2 A w, by hand
 double handGasLimit(double pressure, double viscosity) {
   const double rho = pressure * 28.8e-3 / (kGasConstant * 293.15);
   const double hx = 2.64e-3 / 8, hz = 10e-3 / 25;
-  const double viscous = rho / (2 * viscosity * (1 / (hx * hx) + 1 / (hz * hz)));
+  const double viscous = 3 * rho / (8 * viscosity * (1 / (hx * hx) + 1 / (hz * hz)));
   const double u = 2 * 0.9e-3 * 2 * M_PI * 55;
   return 1 / (1 / viscous + u * (1 / hx + 1 / hz));
 }
@@ -56,15 +56,16 @@ double handGasLimit(double pressure, double viscosity) {
 TEST(Guard, GasStepLimitMatchesTheHandFormula) {
   Compiled c = test::compileInline(column(1013.25, ""));
   const StabilityLimits L = stabilityLimits(c.model);
-  std::printf("0.01 atm: viscous DT limit %.4e s, with advection %.4e s (hand %.4e s), acoustic Courant %.3g\n",
-              L.gasViscousStep, L.gasStep, handGasLimit(1013.25, 1.8e-5), L.acousticCourant);
+  std::printf("0.01 atm: shear-mode bound %.4e s, viscous DT limit %.4e s, with advection %.4e s (hand %.4e s), "
+              "acoustic Courant %.3g\n",
+              L.gasShearModeStep, L.gasViscousStep, L.gasStep, handGasLimit(1013.25, 1.8e-5), L.acousticCourant);
   EXPECT_NEAR(L.gasStep, handGasLimit(1013.25, 1.8e-5), 1e-12 * L.gasStep);
-  EXPECT_NEAR(L.gasViscousStep, 2.15e-5, 0.01e-5);
+  EXPECT_NEAR(L.gasShearModeStep, 2.155e-5, 0.001e-5);  // the measured onset at this pressure
   // at 1 atm the thesis DT = 2.5e-5 s is far inside; the acoustic Courant number is ~22 (p is implicit)
   Compiled air = test::compileInline(column(101325, "time_step = 2.5e-5"));
   const StabilityLimits La = stabilityLimits(air.model);
   std::printf("1 atm: DT limit %.4e s, acoustic Courant %.3g at DT = 2.5e-5 s\n", La.gasStep, La.acousticCourant);
-  EXPECT_GT(La.gasStep, 10 * 2.5e-5);
+  EXPECT_GT(La.gasStep, 9 * 2.5e-5);
   EXPECT_NEAR(La.acousticCourant, 343.0 / std::sqrt(1.4) * 2.5e-5 / 3.3e-4, 0.5);
 }
 
@@ -99,11 +100,14 @@ TEST(Guard, AutomaticGasStepIsShortenedWithANotice) {
   EXPECT_FALSE(hasNotice(air.notices, "gas.time_step"));
 }
 
-// the limit is the real onset: the guard bypassed, DT at the viscous limit runs, 15 % past it blows up
-double runColumnAt(double share, double seconds) {
-  Compiled c = test::compileInline(column(1013.25, ""));
+// the shear-mode bound is the real onset at 0.01 atm (the implicit pressure damps the compressional
+// mode there, c DT / h ~ 14): the guard bypassed, DT at the bound runs, 15 % past it blows up;
+// at 100 x the viscosity as well (c DT / h < 1) the guard's compressional bound is the one that holds
+double runColumnAt(double share, double seconds, double viscosity = 1.8e-5, bool shearMode = true) {
+  Compiled c = test::compileInline(column(1013.25, "", viscosity));
   Model& m = c.model;
-  m.gas.timeStep = share * stabilityLimits(m).gasViscousStep;
+  const StabilityLimits L = stabilityLimits(m);
+  m.gas.timeStep = share * (shearMode ? L.gasShearModeStep : L.gasViscousStep);
   m.gasTimeStep = m.gas.timeStep;
   finalizeTimeStep(m, 0, "time.particle_step");
   initGasState(m, c.state);
@@ -115,6 +119,7 @@ double runColumnAt(double share, double seconds) {
 
 TEST(Guard, ViscousLimitIsTheMeasuredOnsetOfTheInstability) {
   EXPECT_NO_THROW(runColumnAt(1.0, 0.05));
+  EXPECT_NO_THROW(runColumnAt(1.0, 0.003, 1.8e-3, false));  // 0.01 atm and 100 x mu: nu = 1.5 m^2/s
   try {
     runColumnAt(1.15, 0.05);
     FAIL() << "no instability 15 % past the viscous limit";

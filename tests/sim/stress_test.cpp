@@ -109,10 +109,10 @@ Outcome runCase(const Case& c) {
   return o;
 }
 
-// the guard bypassed: DT set to `share` x the viscous limit after compiling (Delta t refitted)
+// the guard bypassed: DT set to `share` x the shear-mode bound after compiling (Delta t refitted)
 std::function<void(Compiled&)> gasStepShare(double share) {
   return [share](Compiled& c) {
-    c.model.gas.timeStep = share * stabilityLimits(c.model).gasViscousStep;
+    c.model.gas.timeStep = share * stabilityLimits(c.model).gasShearModeStep;
     c.model.gasTimeStep = c.model.gas.timeStep;
     finalizeTimeStep(c.model, 0, "time.particle_step");
     initGasState(c.model, c.state);
@@ -162,7 +162,7 @@ TEST(StabilitySweep, FastSubset) {
   cases.push_back(lowPressureColumn(0));
   cases.back().expect = "completed";
   c = lowPressureColumn(0);
-  c.name = "0.01 atm, DT 1.15 x limit (guard off)", c.tweak = gasStepShare(1.15), c.seconds = 0.05;
+  c.name = "0.01 atm, DT 1.15 x shear bound", c.tweak = gasStepShare(1.15), c.seconds = 0.05;
   cases.push_back(c);
   c = Case{};
   c.name = "100 bar", c.pressure = 1e7, c.expect = "completed";
@@ -238,7 +238,7 @@ TEST(StabilitySweepStress, PressureViscosityAndGasStep) {
   // DT as a share of the viscous limit, the guard bypassed: the onset lies between 1.0 and 1.07
   for (double share : {0.5, 0.9, 1.0, 1.02, 1.07, 1.15, 1.5, 3.0}) {
     Case c = lowPressureColumn(0);
-    c.name = "0.01 atm, DT " + formatNumber(share) + " x viscous limit", c.tweak = gasStepShare(share), c.seconds = 0.1;
+    c.name = "0.01 atm, DT " + formatNumber(share) + " x shear-mode bound", c.tweak = gasStepShare(share), c.seconds = 0.1;
     const Outcome o = runCase(c);
     if (share <= 1.0) {
       EXPECT_EQ(o.kind, "completed") << c.name;
