@@ -239,6 +239,7 @@ TEST(StabilitySweepStress, PressureViscosityAndGasStep) {
   for (double share : {0.5, 0.9, 1.0, 1.02, 1.07, 1.15, 1.5, 3.0}) {
     Case c = lowPressureColumn(0);
     c.name = "0.01 atm, DT " + formatNumber(share) + " x shear-mode bound", c.tweak = gasStepShare(share), c.seconds = 0.1;
+    c.stiffness = 2000, c.count = 50;  // stiff enough that the landing bed stays below 5 % of d
     const Outcome o = runCase(c);
     if (share <= 1.0) {
       EXPECT_EQ(o.kind, "completed") << c.name;
