@@ -50,6 +50,7 @@ int runHeadless(const RunOptions& opt) {
   RunAnalysis analysis(model);
   FieldAnalysis field(model);    // [analysis] velocity_field (thesis ch. 3, 5)
   ImpactAnalysis impact(model);  // [intruder] (thesis ch. 6)
+  for (const std::string& n : compiled.notices) std::fprintf(stderr, "vibrobed: notice: %s\n", n.c_str());
   std::fprintf(stderr, "vibrobed run %s: %d particles, dt = %.4g s (K_N = %.3g), %d sub-steps per DT, %s\n",
                model.name.c_str(), state.nParticles, model.particleTimeStep, model.stepsPerContact,
                model.particleStepsPerGasStep, model.gas.enabled ? "gas on" : "vacuum (no gas stages)");
@@ -103,6 +104,9 @@ int runHeadless(const RunOptions& opt) {
   summary.add("scene_file", model.sourcePath);
   summary.add("status", status);
   if (!diagnosis.empty()) summary.add("diagnosis", diagnosis);
+  std::string notices = "[";
+  for (const std::string& n : compiled.notices) notices += (notices.size() > 1 ? ", " : "") + jsonEscape(n);
+  summary.addRaw("notices", notices + "]");
   summary.add("particles", state.nParticles);
   summary.add("simulated_time", state.time);
   summary.add("steps", static_cast<long long>(p.steps));

@@ -1,5 +1,5 @@
 // Runtime checks after every gas step: NaN, overlap above the limit, particles escaping the box,
-// speeds no vibrated bed can reach (energy blow-up).
+// speeds no vibrated bed can reach (energy blow-up), gas mass of a closed box.
 #include "sim/check.h"
 
 #include <algorithm>
@@ -7,14 +7,18 @@
 #include <sstream>
 
 #include "sim/errors.h"
+#include "sim/gas/flow_solver.h"
 
 namespace vibrobed::sim {
 
 namespace {
+// no "nan" or "inf" in a diagnosis: it goes into summary.json
 std::string particleWhere(const State& s, int i) {
   std::ostringstream o;
-  o << "particle " << s.id[i] << " at (" << s.position[i].x << ", " << s.position[i].y << ", " << s.position[i].z
-    << ") m";
+  const Vec3& x = s.position[i];
+  o << "particle " << s.id[i];
+  if (std::isfinite(x.x + x.y + x.z)) o << " at (" << x.x << ", " << x.y << ", " << x.z << ") m";
+  else o << " at a non-finite position";
   return o.str();
 }
 // the pair with the largest overlap / d, found only when the check has failed
@@ -34,21 +38,41 @@ std::string worstContact(const State& s, const Workspace& work) {
   return o.str();
 }
 
+bool closedGasBox(const GasModel& gas) {
+  for (const GasFaceCondition& c : gas.boundary)
+    if (c.type == GasBoundary::Inflow || c.type == GasBoundary::Pressure) return false;
+  return true;
+}
+
 }  // namespace
 
 void checkState(const Model& model, const State& state, const Workspace& work) {
-  if (work.maxOverlapRatio > model.maxOverlapLimit) {
+  // a closed box keeps its gas mass to round-off (flow_solver.cpp step 3); a drift means a bug or NaN
+  if (model.gas.enabled && closedGasBox(model.gas) && state.gas.initialMass > 0) {
+    const double change = gasMass(model, state) / state.gas.initialMass - 1;
+    if (!(std::fabs(change) <= kGasMassTolerance)) {
+      std::ostringstream o;
+      o << "gas mass of the closed box changed by " << change << " (limit " << kGasMassTolerance << ")";
+      throw Instability("gas_mass", "the whole box", state.time, o.str());
+    }
+  }
+  // the peak since the last check: an overlap between two checks is not missed
+  const double overlap = std::max(work.maxOverlapRatio, work.peakOverlapRatio);
+  if (overlap > model.maxOverlapLimit) {
     std::ostringstream o;
-    o << "max overlap " << work.maxOverlapRatio << " d exceeds the limit " << model.maxOverlapLimit
+    o << "max overlap " << overlap << " d exceeds the limit " << model.maxOverlapLimit
       << " d (stiffer springs or a smaller time step needed)";
-    throw Instability("overlap", worstContact(state, work), state.time, o.str());
+    const std::string where = work.maxOverlapRatio > model.maxOverlapLimit
+                                  ? worstContact(state, work)
+                                  : "a contact between the last two checks (separated since; worst now: " + worstContact(state, work) + ")";
+    throw Instability("overlap", where, state.time, o.str());
   }
   const double vMax = work.speedLimit;
   for (int i = 0; i < state.nParticles; ++i) {
     const Vec3& x = state.position[i];
     const Vec3& v = state.velocity[i];
     if (!std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z))
-      throw Instability("nan", particleWhere(state, i), state.time, "position or velocity is not finite");
+      throw Instability("finite", particleWhere(state, i), state.time, "position or velocity is not finite");
     if (norm2(v) > vMax * vMax) {
       std::ostringstream o;
       o << "speed " << norm(v) << " m/s exceeds the bound " << vMax << " m/s (energy blow-up)";

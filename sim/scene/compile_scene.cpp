@@ -9,6 +9,7 @@
 #include "sim/coupling/drag.h"
 #include "sim/dem/packing.h"
 #include "sim/gas/compile_gas.h"
+#include "sim/guard.h"
 
 namespace vibrobed::sim {
 
@@ -37,8 +38,8 @@ void readSpecies(SceneReader& r, Model& m) {
     sp.name = r.text(k + "name", "species" + std::to_string(s));
     for (const Species& other : m.species)
       if (other.name == sp.name) throw r.error(k + "name", "unique names", "duplicate species name \"" + sp.name + "\"");
-    sp.density = r.number(k + "density", 2525, Range::positive(1e5, "kg/m^3"));
-    sp.radius = r.number(k + "radius", 55e-6, Range::positive(1.0, "m"));
+    sp.density = r.number(k + "density", 2525, Range::closed(1, 1e5, "kg/m^3"));
+    sp.radius = r.number(k + "radius", 55e-6, Range::closed(1e-7, 1.0, "m"));
     sp.radiusSigma = r.number(k + "radius_sigma", 0, Range::closed(0, 0.3 * sp.radius, "m (<= 0.3 radius)"));
     const double cut = r.number(k + "radius_truncation", 2.5, Range::closed(0.5, 4, "sigmas"));
     sp.radiusMin = sp.radius - cut * sp.radiusSigma;
@@ -61,7 +62,7 @@ int speciesIndex(SceneReader& r, const Model& m, const std::string& key, const s
 }
 
 void readContacts(SceneReader& r, Model& m) {
-  const double kn = r.number("contact.normal_stiffness", 20.0, Range::positive(1e9, "N/m"));
+  const double kn = r.number("contact.normal_stiffness", 20.0, Range::closed(1e-6, 1e9, "N/m"));
   const double ktGiven = r.number("contact.tangential_stiffness", 0, Range::nonNegative(1e9, "N/m (0 = eq. 2.18)"));
   const Range unit = Range::closed(0, 1);
   ContactInput pp{r.number("contact.restitution_normal", 0.97, unit), r.number("contact.restitution_tangential", 0.33, unit),
@@ -146,10 +147,16 @@ void readGluedWalls(SceneReader& r, Model& m, State& st, PackingOptions& pack) {
   if (!r.has("box.rough_walls")) return;
   const std::vector<std::string> faces = r.texts("box.rough_walls.faces", {"x-", "x+", "y-", "y+"});
   const int s = speciesIndex(r, m, "box.rough_walls.species", r.text("box.rough_walls.species", m.species[0].name));
-  const double radius = r.number("box.rough_walls.radius", m.species[s].radius, Range::positive(1.0, "m"));
+  const double radius = r.number("box.rough_walls.radius", m.species[s].radius, Range::closed(1e-7, 1.0, "m"));
   const double spacing = r.number("box.rough_walls.spacing", 2 * radius, Range::closed(2 * radius, 1.0, "m (>= 2 radius)"));
   const double height = r.number("box.rough_walls.height", m.box.size.z, Range::positive(m.box.size.z, "m"));
   const Vec3 L = m.box.size;
+  double beads = 0;
+  for (const std::string& f : faces)
+    beads += std::max(1.0, std::floor((f[0] == 'x' ? L.y : L.x) / spacing + 1e-9)) * (std::floor((height - radius) / spacing + 1e-9) + 1);
+  if (beads > kMaxParticles)
+    throw r.error("box.rough_walls.spacing", "a spacing giving at most " + formatNumber(kMaxParticles) + " glued beads",
+                  formatNumber(beads) + " glued beads");
   for (const std::string& f : faces) {
     const bool isX = f[0] == 'x';
     const double across = isX ? L.y : L.x;  // the wall's horizontal extent
@@ -271,7 +278,7 @@ double shortestContactTime(const Model& m, bool smallest) {
 
 double minimumStepsPerContact(const Model& m) { return shortestContactTime(m, true) / m.particleTimeStep; }
 
-void finalizeTimeStep(Model& m, double requested, const std::string& key) {
+void finalizeTimeStep(Model& m, double requested, const std::string& key, std::vector<std::string>* notices) {
   m.contactTime = shortestContactTime(m, false);
   double dt = requested > 0 ? requested : m.contactTime / m.stepsPerContact;  // eq. 2.20
   const double limit = shortestContactTime(m, true) / kMinStepsPerContact;
@@ -279,10 +286,19 @@ void finalizeTimeStep(Model& m, double requested, const std::string& key) {
     if (requested > 0)
       throw SceneError("", key, 0, "<= " + formatNumber(limit) + " s",
                        "time step " + formatNumber(dt) + " s gives fewer than 5 steps per contact for the lightest pair");
+    if (notices)
+      notices->push_back("time.steps_per_contact: automatic dt shortened from " + formatNumber(dt) + " s to " +
+                         formatNumber(limit) + " s so that the lightest pair (smallest radius) gets 5 steps per contact");
     dt = limit;
   }
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw SceneError("", key, 0, "particles with a finite, non-zero contact time", "the particle step is " + formatNumber(dt) + " s");
   // fit a whole number of particle steps into each gas step DT (fig. 2.13)
   if (m.gasTimeStep > 0) {
+    if (m.gasTimeStep / dt > kMaxStepsPerGasStep)
+      throw SceneError("", "gas.time_step", 0, "<= " + formatNumber(kMaxStepsPerGasStep * dt) + " s",
+                       "more than " + formatNumber(kMaxStepsPerGasStep) + " particle steps of " + formatNumber(dt) +
+                           " s in one gas step");
     m.particleStepsPerGasStep = std::max(1, static_cast<int>(std::ceil(m.gasTimeStep / dt - 1e-9)));
     dt = m.gasTimeStep / m.particleStepsPerGasStep;
   } else {
@@ -327,6 +343,13 @@ Compiled compileScene(const Scene& scene) {
   const double skin = r.number("neighbor.skin", 0, Range::nonNegative(10 * rMaxAll, "m (0 = automatic)"));
   m.sortEveryRebuilds = r.integer("neighbor.sort_every", 20, Range::closed(0, 1e6));
   m.maxOverlapLimit = r.number("check.max_overlap", 0.05, Range::closed(1e-4, 0.5, "fraction of d"));
+  m.strictOverlap = r.boolean("check.strict_overlap", false);
+
+  // the particles the arrays can hold (the neighbor and packing grids coarsen themselves)
+  double total = 0;
+  for (const Species& s : m.species) total += s.count;
+  if (total > kMaxParticles)
+    throw r.error("species", "at most " + formatNumber(kMaxParticles) + " particles in all", formatNumber(total) + " particles");
 
   PackingOptions pack;
   readGluedWalls(r, m, st, pack);
@@ -337,19 +360,7 @@ Compiled compileScene(const Scene& scene) {
   readAnalysis(r, m);
   r.checkAllKeysUsed();
 
-  if (m.vibration.amplitude > 0 && 2 * m.vibration.amplitude > m.box.size.z)
-    throw r.error("vibration.amplitude", "<= " + formatNumber(m.box.size.z / 2) + " m", "the plate stroke 2A is larger than the box");
-  try {
-    finalizeTimeStep(m, requestedDt, "time.particle_step");
-  } catch (const SceneError& e) {
-    throw r.error(e.key, e.allowed, e.detail);
-  }
-
-  // automatic skin (eq. 2.21): 0.2 R_max, or what the plate speed covers in ~25 steps if more, so
-  // that a fast vibrated bed of small particles does not rebuild its lists every few steps
-  m.neighborSkin = skin > 0 ? skin
-                            : std::max(0.2 * rMaxAll, 50.0 * m.vibration.amplitude * m.vibration.omega() * m.particleTimeStep);
-  if (m.intruder.enabled && m.intruder.moveSkin == 0) m.intruder.moveSkin = 2 * m.neighborSkin;
+  m.requestedParticleStep = requestedDt;
 
   const int failed = depositParticles(m, pack, st);
   if (failed > 0) {
@@ -359,6 +370,29 @@ Compiled compileScene(const Scene& scene) {
                   std::to_string(failed) + " of " + std::to_string(total) + " particles do not fit in the box (" +
                       formatNumber(m.box.size.x) + " x " + formatNumber(m.box.size.y) + " x " + formatNumber(m.box.size.z) + " m)");
   }
+  // bed height for the guard: the deposited top, or the solids settled at a packing fraction of
+  // 0.6 over the free floor if lower (the deposition is looser than a settled bed)
+  double top = 0, solids = 0;
+  for (int i = 0; i < st.nParticles; ++i)
+    if (st.invMass[i] > 0) {
+      top = std::max(top, st.position[i].z + st.radius[i]);
+      solids += 4.0 / 3.0 * M_PI * std::pow(st.radius[i], 3);
+    }
+  const double floor = (pack.regionHi.x - pack.regionLo.x) * (pack.regionHi.y - pack.regionLo.y);
+  m.bedHeight = floor > 0 ? std::min(top, solids / (0.6 * floor)) : top;
+
+  // the stability guard: time steps, plate stroke, expected overlap (sim/guard.h)
+  try {
+    c.notices = guardModel(m, GuardSource::Scene);
+  } catch (const SceneError& e) {
+    throw r.error(e.key, e.allowed, e.detail);
+  }
+
+  // automatic skin (eq. 2.21): 0.2 R_max, or what the plate speed covers in ~25 steps if more, so
+  // that a fast vibrated bed of small particles does not rebuild its lists every few steps
+  m.neighborSkin = skin > 0 ? skin
+                            : std::max(0.2 * rMaxAll, 50.0 * m.vibration.amplitude * m.vibration.omega() * m.particleTimeStep);
+  if (m.intruder.enabled && m.intruder.moveSkin == 0) m.intruder.moveSkin = 2 * m.neighborSkin;
   addIntruderParticle(r, m, st);
   // the run starts settling at t = -settle_time; the vibration starts at vibration.start_time >= 0
   m.vibration.startTime = vibStart;
