@@ -1,5 +1,6 @@
-// `vibrobed verify [NAME|all] [--out DIR]`: the gas and coupling verification cases of
-// VALIDATION.md §2-3 (thesis appendix B) at the thesis sizes; one verdict line per case, a CSV each.
+// `vibrobed verify [NAME|all] [--frame box|lab] [--out DIR]`: the gas and coupling verification cases
+// of VALIDATION.md §2-3 (thesis appendix B) at the thesis sizes; one verdict line per case, a CSV each.
+// --frame lab runs them with the grid fixed in the lab and the plates moving through it (§2.3).
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -66,15 +67,23 @@ void registerVerifyCommand(CLI::App& root, int& exitCode) {
   auto* cmd = root.add_subcommand("verify", "run the gas verification cases G1-G4, P1-P4 (VALIDATION.md)");
   auto name = std::make_shared<std::string>("all");
   auto outDir = std::make_shared<std::string>("verify-out");
+  auto frame = std::make_shared<std::string>("box");
   cmd->add_option("name", *name, "case: G1 G2 G3 G4 P1 P2 P3 P4 or all")->capture_default_str();
+  cmd->add_option("--frame", *frame, "box: grid fixed to the vibrating box; lab: fixed grid, moving plates (no P3)")
+      ->check(CLI::IsMember({"box", "lab"}))
+      ->capture_default_str();
   cmd->add_option("--out", *outDir, "directory for the CSV files")->capture_default_str();
-  cmd->callback([name, outDir, &exitCode]() {
-    std::vector<std::string> names = *name == "all" ? sim::verifyCaseNames() : std::vector<std::string>{*name};
+  cmd->callback([name, outDir, frame, &exitCode]() {
+    const bool lab = *frame == "lab";
+    std::vector<std::string> names = *name == "all" ? sim::verifyCaseNames(lab) : std::vector<std::string>{*name};
     bool allPass = true;
     for (const std::string& n : names) {
-      const auto results = sim::runVerifyCase(n);
+      const auto results = sim::runVerifyCase(n, lab);
       if (results.empty()) {
-        std::fprintf(stderr, "vibrobed verify: unknown case '%s' (G1 G2 G3 G4 P1 P2 P3 P4 all)\n", n.c_str());
+        if (lab && n == "P3")
+          std::fprintf(stderr, "vibrobed verify: P3 needs lab-frame particles, which are not implemented (--frame box)\n");
+        else
+          std::fprintf(stderr, "vibrobed verify: unknown case '%s' (G1 G2 G3 G4 P1 P2 P3 P4 all)\n", n.c_str());
         exitCode = 2;
         return;
       }

@@ -28,6 +28,7 @@
 #include "sim/coupling/void_fraction.h"
 #include "sim/gas/flow_solver.h"
 #include "sim/gas/grid.h"
+#include "sim/gas/moving_walls.h"
 #include "sim/vibration.h"
 
 namespace vibrobed::sim {
@@ -55,30 +56,61 @@ double faceGradient(const GasGrid& g, const GasState& s, int d, std::array<int, 
 // sum_d 1/2 (eps_lo u_lo + eps_hi u_hi) / eps_cell, which stays right next to a jump in eps;
 // grad p as the mean of the two face gradients, a fixed face taking the gradient of its
 // momentum balance at rest (buoyancy stays whole next to a wall)
-void buildCellCoupling(const GasModel& gas, const GasGrid& g, const GasState& s, const Vec3& body,
+void buildCellCoupling(const Model& model, const State& state, const GasGrid& g, const Vec3& body,
                        std::vector<GasCellCoupling>& table) {
+  const GasModel& gas = model.gas;
+  const GasState& s = state.gas;
   table.resize(g.nCells());
+  // lab frame: the drag sees eps_em (eq. 2.31); a cut cell gives its drag to its z faces by the
+  // shares of its gas region, and a z face under or over a plate is not solved
+  const bool lab = gas.labFrame();
+  const PlatePositions plates = platePositionsAt(model, state.time);
+  const int nz = g.n[2];
+  auto layerHasGas = [&](int k) { return !lab || (k >= 0 && k < nz && layerActive(s.wallFraction[k])); };
+  auto cellEps = [&](int c) {
+    if (!lab) return clampedEps(gas, s.voidFraction[c]);
+    const double open = s.wallFraction[c / (g.n[0] * g.n[1])];
+    return clampedEps(gas, layerActive(open) ? std::min(s.voidFraction[c] / open, 1.0) : 1.0);  // eq. 2.33
+  };
+  auto zSolved = [&](int k) {
+    if (!lab) return faceSolved(faceKind(gas, 2, k));
+    const bool below = layerHasGas(k - 1), above = layerHasGas(k);
+    if (below && above) return true;
+    if (above && k == 0) return gas.boundary[kBottom].type == GasBoundary::Pressure;
+    if (below && k == nz) return gas.boundary[kTop].type == GasBoundary::Pressure;
+    return false;
+  };
   for (int k = 0; k < g.n[2]; ++k)
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) {
         const std::array<int, 3> ijk{i, j, k};
         const int c = g.cell(ijk);
         GasCellCoupling& t = table[c];
-        t.eps = clampedEps(gas, s.voidFraction[c]);
+        t.eps = cellEps(c);
         t.rho = s.density[c];
         for (int d = 0; d < 3; ++d) {
           auto lo = ijk, hi = ijk;
           lo[d] -= 1;
           hi[d] += 1;
-          const double epsLo = ijk[d] == 0 ? t.eps : 0.5 * (t.eps + clampedEps(gas, s.voidFraction[g.cell(lo)]));
-          const double epsHi = ijk[d] == g.n[d] - 1 ? t.eps : 0.5 * (t.eps + clampedEps(gas, s.voidFraction[g.cell(hi)]));
+          const bool lowEdge = ijk[d] == 0 || (d == 2 && !layerHasGas(k - 1));
+          const bool highEdge = ijk[d] == g.n[d] - 1 || (d == 2 && !layerHasGas(k + 1));
+          const double epsLo = lowEdge ? t.eps : 0.5 * (t.eps + cellEps(g.cell(lo)));
+          const double epsHi = highEdge ? t.eps : 0.5 * (t.eps + cellEps(g.cell(hi)));
           t.faceLo[d] = g.face(d, ijk);
           const int faceHi = g.face(d, hi);
           t.lo[d] = epsLo / t.eps;
           t.hi[d] = epsHi / t.eps;
-          t.solvedLo[d] = faceSolved(faceKind(gas, d, ijk[d]));
-          t.solvedHi[d] = faceSolved(faceKind(gas, d, hi[d]));
-          t.velocity[d] = 0.5 * (t.lo[d] * s.velocity[d][t.faceLo[d]] + t.hi[d] * s.velocity[d][faceHi]);
+          t.solvedLo[d] = d == 2 ? zSolved(k) : faceSolved(faceKind(gas, d, ijk[d]));
+          t.solvedHi[d] = d == 2 ? zSolved(k + 1) : faceSolved(faceKind(gas, d, hi[d]));
+          if (lab && d == 2) {
+            double sLo, sHi;
+            layerShares(gas, plates, k, sLo, sHi);
+            t.twiceShareLo[d] = 2 * sLo;
+            t.twiceShareHi[d] = 2 * sHi;
+            t.velocity[d] = sLo * t.lo[d] * s.velocity[d][t.faceLo[d]] + sHi * t.hi[d] * s.velocity[d][faceHi];
+          } else {
+            t.velocity[d] = 0.5 * (t.lo[d] * s.velocity[d][t.faceLo[d]] + t.hi[d] * s.velocity[d][faceHi]);
+          }
           // on a fixed-velocity face: the gradient the momentum balance at rest of the half cell
           // between the face and the cell centre implies (gas weight and drag reaction). beta_f is
           // per cell volume V, the half cell has V/2, so the reaction density there is twice it:
@@ -88,7 +120,10 @@ void buildCellCoupling(const GasModel& gas, const GasGrid& g, const GasState& s,
             return -2 * (s.beta[d][f] * s.velocity[d][f] - s.betaVelocity[d][f]) / t.eps + t.rho * body[d];
           };
           double grad = 0;
-          if (!(d == 1 && gas.twoDimensional())) {
+          if (lab && d == 2 && t.solvedLo[d] != t.solvedHi[d]) {
+            // a cell next to a lab-frame plate: the gradient of its solved face
+            grad = t.solvedLo[d] ? faceGradient(g, s, d, ijk) : faceGradient(g, s, d, hi);
+          } else if (!(d == 1 && gas.twoDimensional())) {
             const double gl = t.solvedLo[d] ? faceGradient(g, s, d, ijk) : fixedGradient(t.faceLo[d]);
             const double gh = t.solvedHi[d] ? faceGradient(g, s, d, hi) : fixedGradient(faceHi);
             grad = 0.5 * (gl + gh);
@@ -98,8 +133,9 @@ void buildCellCoupling(const GasModel& gas, const GasGrid& g, const GasState& s,
       }
 }
 
-// g - a_box at the current time (box frame)
+// g - a_box at the current time in the box frame, g in the lab frame
 Vec3 bodyAcceleration(const Model& model, const State& state) {
+  if (model.gas.labFrame()) return model.gravity;
   return model.gravity - Vec3{0, 0, boxMotionAt(model.vibration, state.time).a};
 }
 
@@ -121,7 +157,7 @@ void mapDragToGrid(const Model& model, State& state, Workspace& work) {
   const int n = state.nParticles;
   const double V = g.volume(), mu = gas.viscosity;
   std::vector<GasCellCoupling>& table = work.gas.cellCoupling;
-  buildCellCoupling(gas, g, s, bodyAcceleration(model, state), table);
+  buildCellCoupling(model, state, g, bodyAcceleration(model, state), table);
   s.couplingPosition = state.position;
   s.couplingVelocity = state.velocity;
   s.dragCoefficient.resize(n);
@@ -160,10 +196,11 @@ void mapDragToGrid(const Model& model, State& state, Workspace& work) {
       const GasCellCoupling& t = table[pw.cell[e]];
       const double W = 0.5 * pw.weight[e] * cHeld;
       for (int d = 0; d < 3; ++d) {
-        s.beta[d][t.faceLo[d]] += W * t.lo[d];
-        s.betaVelocity[d][t.faceLo[d]] += W * v[d];
-        s.beta[d][t.faceLo[d] + stride[d]] += W * t.hi[d];
-        s.betaVelocity[d][t.faceLo[d] + stride[d]] += W * v[d];
+        const double wLo = W * t.twiceShareLo[d], wHi = W * t.twiceShareHi[d];  // == W unless cut
+        s.beta[d][t.faceLo[d]] += wLo * t.lo[d];
+        s.betaVelocity[d][t.faceLo[d]] += wLo * v[d];
+        s.beta[d][t.faceLo[d] + stride[d]] += wHi * t.hi[d];
+        s.betaVelocity[d][t.faceLo[d] + stride[d]] += wHi * v[d];
       }
     }
   }
@@ -177,7 +214,7 @@ void addDragForces(const Model& model, State& state, Workspace& work) {
   if (s.particleForceStale || static_cast<int>(s.particleForce.size()) != n) {
     const GasGrid g(gas);
     std::vector<GasCellCoupling>& table = work.gas.cellCoupling;
-    buildCellCoupling(gas, g, s, bodyAcceleration(model, state), table);
+    buildCellCoupling(model, state, g, bodyAcceleration(model, state), table);
     ensureParticleWeights(model, state, work);
     const GasParticleWeights& pw = work.gas.particleWeights;
     s.particleForce.assign(n, Vec3{});

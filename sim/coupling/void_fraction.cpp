@@ -7,6 +7,7 @@
 
 #include "sim/coupling/drag.h"
 #include "sim/gas/grid.h"
+#include "sim/gas/moving_walls.h"
 
 namespace vibrobed::sim {
 
@@ -48,7 +49,7 @@ void computeParticleWeights(const Model& model, const std::vector<Vec3>& positio
     const double R = radius[p];
     const AxisWeights wx = axisWeights(x.x, R, g.h[0], g.n[0]);
     const AxisWeights wy = axisWeights(x.y, R, g.h[1], g.n[1]);
-    const AxisWeights wz = axisWeights(x.z, R, g.h[2], g.n[2]);
+    const AxisWeights wz = axisWeights(x.z - model.gas.gridBottom, R, g.h[2], g.n[2]);  // lab frame: from the grid bottom
     for (int c = 0; c < wz.count; ++c)
       for (int b = 0; b < wy.count; ++b)
         for (int a = 0; a < wx.count; ++a) {
@@ -73,7 +74,14 @@ void computeVoidFraction(const Model& model, State& state, Workspace& work) {
   const double V = g.volume();
   std::vector<double>& eps = state.gas.voidFraction;
   eps.resize(g.nCells());
-  for (int c = 0; c < g.nCells(); ++c) eps[c] = 1 - solid[c] / V;
+  if (model.gas.labFrame()) {
+    // eq. 2.30: eps = 1 - (V_wall + V_particles) / V = eps_wall - V_particles / V
+    wallFractionsAt(model, state.time, state.gas.wallFraction);
+    const int layer = g.n[0] * g.n[1];
+    for (int c = 0; c < g.nCells(); ++c) eps[c] = std::max(0.0, state.gas.wallFraction[c / layer] - solid[c] / V);
+  } else {
+    for (int c = 0; c < g.nCells(); ++c) eps[c] = 1 - solid[c] / V;
+  }
   mapDragToGrid(model, state, work);
 }
 

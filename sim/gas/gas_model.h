@@ -17,6 +17,10 @@ enum class GasBoundary {
 
 enum class DragClosure { ErgunWenYu, Beetstra };  // eq. 2.12 | eq. 2.13
 
+// Frame of the gas grid (thesis §2.3.1): fixed to the vibrating box (the equations carry -a_box),
+// or fixed in the laboratory with the horizontal walls moving through it (§2.3.2-2.3.4).
+enum class GasFrame { Box, Lab };
+
 // Box faces in the order of GasModel::boundary.
 enum GasFace { kLeft = 0, kRight = 1, kFront = 2, kBack = 3, kBottom = 4, kTop = 5 };  // x-, x+, y-, y+, z-, z+
 
@@ -49,6 +53,14 @@ struct GasModel {
   double massDefectTolerance = 1e-9;  // epsilon of eq. 2.38 [-]
   int maxPressureIterations = 50;     // Instability beyond this
   double minVoidFraction = 0.05;      // floor of eps in the gas equations [-]
+
+  // lab frame (§2.3): the grid spans [gridBottom, gridBottom + nz DZ] in the lab; the bottom and/or
+  // top plate follow the vibration z_box(t) (eq. 2.22) and cut the cell layer they are in
+  GasFrame frame = GasFrame::Box;
+  bool bottomMoves = true, topMoves = true;  // which horizontal walls move with the vibration
+  double gridBottom = 0;                     // lab z of the lowest grid face [m]
+  double nearlyEmptyTolerance = 1e-6;        // epsilon of eq. 2.38 in cells with eps < 1e-3 [-]
+  bool labFrame() const { return frame == GasFrame::Lab; }
 };
 
 }  // namespace vibrobed::sim

@@ -1,5 +1,5 @@
-// Evolving gas fields on the staggered grid (thesis fig. 2.3), box frame. Empty when the gas is
-// disabled. Cells are indexed c = i + nx (j + ny k); faces normal to d as in sim/gas/grid.h.
+// Evolving gas fields on the staggered grid (thesis fig. 2.3), box or lab frame (GasModel::frame).
+// Empty when the gas is disabled. Cells are indexed c = i + nx (j + ny k); faces normal to d as in sim/gas/grid.h.
 #pragma once
 #include <array>
 #include <vector>
@@ -13,7 +13,9 @@ struct GasState {
   std::vector<double> pressure;         // p [Pa] (cells) solveGas
   std::vector<double> density;          // rho_g [kg/m^3] (cells) solveGas, eq. 2.27
   std::vector<double> voidFractionOld;  // eps at the previous gas step [-] (cells) solveGas
-  std::array<std::vector<double>, 3> velocity;  // u_d [m/s] (faces normal to d) solveGas, box frame
+  std::vector<double> wallFraction;     // eps_wall of each z layer at the time of voidFraction [-] (nz), eq. 2.32; 1 in the box frame
+  std::vector<double> wallFractionOld;  // eps_wall at the previous gas step [-] (nz) solveGas
+  std::array<std::vector<double>, 3> velocity;  // u_d [m/s] (faces normal to d) solveGas, in the frame of the grid
   std::array<std::vector<double>, 3> boundaryPressure;  // ghost p behind Pressure faces [Pa] (faces d) initGasState
 
   // coupling, written by mapDragToGrid (called from computeVoidFraction) once per DT

@@ -17,6 +17,7 @@ struct GasFlowFace {
   int left = -1, right = -1;  // cells on the - / + side, -1 outside the box
   bool inflow = false;        // fixed velocity (else solved: interior or prescribed pressure)
   double area = 0;            // [m^2]
+  double fraction = 1;        // part of DT the face carries flux: < 1 into a cell added this step (fig. 2.6)
 };
 
 // per cell, what a particle in it sees (coupling, rebuilt once per DT from the gas fields)
@@ -27,6 +28,9 @@ struct GasCellCoupling {
   int faceLo[3] = {0, 0, 0};   // index of the face normal to d below the cell (the one above: + stride)
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  // eps_face / eps_cell of the two faces
   bool solvedLo[3] = {false, false, false}, solvedHi[3] = {false, false, false};
+  // twice the share of the cell's particles given to the face below / above: 1 in an uncut cell,
+  // in a cell cut by a lab-frame plate the shares of its gas region (eqs. 2.44-2.46)
+  double twiceShareLo[3] = {1, 1, 1}, twiceShareHi[3] = {1, 1, 1};
 };
 
 // volume weights particle -> cells (eq. 2.14) in CSR form, from the positions of the last
@@ -53,7 +57,8 @@ struct PressureSolver {
 struct GasWorkspace {
   std::vector<GasCellCoupling> cellCoupling;  // (cells) mapDragToGrid / addDragForces
   GasParticleWeights particleWeights;         // computeVoidFraction
-  std::vector<GasFlowFace> flowFaces;    // every non-wall face, all directions
+  std::vector<GasFlowFace> flowFaces;    // every non-wall face, all directions (lab frame: rebuilt each step)
+  std::vector<char> labPattern;          // lab frame: active layers the factorization was analysed for
   // u_f = a_f - b_f (p_R - p_L) on every solved face (faces normal to d), eq. 2.26 discretized
   std::array<std::vector<double>, 3> a;  // [m/s]
   std::array<std::vector<double>, 3> b;  // [m^2 s/kg]

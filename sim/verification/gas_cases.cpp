@@ -13,6 +13,7 @@
 #include "sim/gas/compile_gas.h"
 #include "sim/gas/flow_solver.h"
 #include "sim/gas/grid.h"
+#include "sim/gas/moving_walls.h"
 #include "sim/model.h"
 #include "sim/scene/compile_scene.h"
 #include "sim/step.h"
@@ -78,18 +79,39 @@ struct SampleCounter {
   double fraction() const { return samples ? double(good) / samples : 0; }
 };
 
-// shared by G1 and G3: lab-frame u_z on every interior z face, dp/dz on every z face, over `periods`
+// the gas layers of a lab-frame grid (all layers in the box frame)
+struct GasLayers {
+  int first = 0, last = 0;
+};
+GasLayers gasLayers(const GasCase& c) {
+  const GasGrid g(c.model.gas);
+  GasLayers l{g.n[2], -1};
+  for (int k = 0; k < g.n[2]; ++k)
+    if (layerActive(c.state.gas.wallFraction[k])) l.first = std::min(l.first, k), l.last = std::max(l.last, k);
+  return l;
+}
+
+// shared by G1 and G3: lab-frame u_z on every interior z face, dp/dz on every z face, over `periods`.
+// Box frame: the backward-Euler pressure balances the mean body force over the step, time level
+// t - DT/2, and u_z = v_box(t) exactly. Lab frame: continuity makes u_z the mean plate velocity over
+// the step (time level t - DT/2), and dp/dz balances its change between two steps (t - DT). The
+// faces checked in the lab frame are those with gas on both sides, the cut cells' included; the
+// lower and upper CSV columns are the faces over the bottom cut cell and under the top one.
 CaseResult runVibratedColumn(CaseResult r, GasCase& c, double inflow, double periods) {
   const GasModel& gas = c.model.gas;
   const GasGrid g(gas);
-  const double DT = gas.timeStep, Aw = kAmplitude * c.model.vibration.omega();
-  const double gz = c.model.gravity.z, aMax = kAmplitude * std::pow(c.model.vibration.omega(), 2);
-  const long long steps = std::llround(periods / kFrequency / DT);
-  const int ic = g.n[0] / 2, kl = 1, kc = g.n[2] / 2, ku = g.n[2] - 1;
-  SampleCounter uz, dpdz;
+  const bool lab = gas.labFrame();
+  const double A = c.model.vibration.amplitude, f = c.model.vibration.frequency;
+  const double DT = gas.timeStep, Aw = A * c.model.vibration.omega();
+  const double gz = c.model.gravity.z, aMax = A * std::pow(c.model.vibration.omega(), 2);
+  const long long steps = std::llround(periods / f / DT);
+  const int ic = g.n[0] / 2, kc = g.n[2] / 2;
+  SampleCounter uz, dpdz, dpdzCut;
   double dpMin = 1e300, dpMax = -1e300;
+  long long layerChanges = 0;
+  GasLayers layers = gasLayers(c);
   r.csvHeader = "time_s,uz_analytic_m_s,uz_centre_m_s,dpdz_analytic_Pa_m,dpdz_lower_Pa_m,dpdz_centre_Pa_m,dpdz_upper_Pa_m";
-  auto dp = [&](int i, int k) {  // on the z face between cells k-1 and k, at t - DT/2 (see below)
+  auto dp = [&](int i, int k) {  // on the z face between cells k-1 and k
     return (c.state.gas.pressure[g.cell(i, 0, k)] - c.state.gas.pressure[g.cell(i, 0, k - 1)]) / g.h[2];
   };
   auto rhoFace = [&](int i, int k) {
@@ -99,19 +121,28 @@ CaseResult runVibratedColumn(CaseResult r, GasCase& c, double inflow, double per
     c.state.time += DT;
     solveGas(c.model, c.state, c.work);
     const double t = c.state.time;
-    const double ua = boxMotionAt(c.model.vibration, t).v + inflow;  // eq. 2.23 / 2.47
-    // the backward-Euler pressure balances the mean body force over the step: time level t - DT/2
-    const double aMid = boxMotionAt(c.model.vibration, t - 0.5 * DT).a;
-    for (int k = 1; k < g.n[2]; ++k)
+    const double ua = boxMotionAt(c.model.vibration, lab ? t - 0.5 * DT : t).v + inflow;  // eq. 2.23 / 2.47
+    const double aMid = boxMotionAt(c.model.vibration, lab ? t - DT : t - 0.5 * DT).a;
+    int kLo = 1, kHi = g.n[2] - 1;  // faces with gas on both sides
+    if (lab) {
+      const GasLayers now = gasLayers(c);
+      layerChanges += std::abs(now.first - layers.first) + std::abs(now.last - layers.last);
+      layers = now;
+      kLo = layers.first + 1;
+      kHi = layers.last;
+    }
+    for (int k = kLo; k <= kHi; ++k)
       for (int i = 0; i < g.n[0]; ++i) {
         uz.add(labFaceVelocityZ(c.model, c.state, i, 0, k), ua, Aw);
-        dpdz.add(dp(i, k), rhoFace(i, k) * (gz - aMid), rhoFace(i, k) * (std::fabs(gz) + aMax));
+        const double analytic = rhoFace(i, k) * (gz - aMid), scale = rhoFace(i, k) * (std::fabs(gz) + aMax);
+        dpdz.add(dp(i, k), analytic, scale);
+        if (lab && (k == kLo || k == kHi)) dpdzCut.add(dp(i, k), analytic, scale);
       }
     dpMin = std::min(dpMin, dp(ic, kc));
     dpMax = std::max(dpMax, dp(ic, kc));
     char row[256];
     std::snprintf(row, sizeof row, "%.7e,%.7e,%.7e,%.7e,%.7e,%.7e,%.7e", t, ua, labFaceVelocityZ(c.model, c.state, ic, 0, kc),
-                  rhoFace(ic, kc) * (gz - aMid), dp(ic, kl), dp(ic, kc), dp(ic, ku));
+                  rhoFace(ic, kc) * (gz - aMid), dp(ic, kLo), dp(ic, kc), dp(ic, kHi));
     r.csvRows.push_back(row);
   }
   r.pass = uz.fraction() >= 0.98 && dpdz.fraction() >= 0.98;
@@ -119,12 +150,21 @@ CaseResult runVibratedColumn(CaseResult r, GasCase& c, double inflow, double per
   r.target = ">=98% each";
   r.details.push_back("u_z samples " + std::to_string(uz.samples) + ", max rel error " + fmt("%.3e", uz.maxError));
   r.details.push_back("dp/dz samples " + std::to_string(dpdz.samples) + ", max rel error " + fmt("%.3e", dpdz.maxError));
+  if (lab)
+    r.details.push_back("lab frame: dp/dz on the faces over / under the cut cells " + fmt("%.2f%%", 100 * dpdzCut.fraction()) +
+                        " within 2% (" + std::to_string(dpdzCut.samples) + " samples), " + std::to_string(layerChanges) +
+                        " cell-layer changes");
   const double rho0 = c.state.gas.density[g.cell(ic, 0, kc)];
   r.details.push_back("centre dp/dz range [" + fmt("%.2f", dpMin) + ", " + fmt("%.2f", dpMax) + "] Pa/m, analytic [" +
                       fmt("%.2f", rho0 * (gz - aMax)) + ", " + fmt("%.2f", rho0 * (gz + aMax)) + "] Pa/m");
   r.details.push_back("pressure iterations in the last step " + std::to_string(c.state.gas.pressureIterations) +
                       ", max |def/(eps rho)| " + fmt("%.2e", c.state.gas.maxMassDefect));
   return r;
+}
+
+// the lab frame: the grid fixed, plates moving (thesis §2.3); `moving` = gas.moving_walls
+std::string frameToml(bool lab, const std::string& moving) {
+  return lab ? "frame = \"lab\"\nmoving_walls = \"" + moving + "\"\n" : "";
 }
 
 std::string columnToml(double pressure, double viscosity, double timeStep) {
@@ -135,32 +175,39 @@ std::string columnToml(double pressure, double viscosity, double timeStep) {
 }  // namespace
 
 CaseResult verifyClosedColumn(const std::string& name, double pressureAtm, double viscosity, double timeStep,
-                              double periods) {
-  auto c = makeCase(columnToml(pressureAtm * kAtm, viscosity, timeStep), kColumn, kAmplitude, kFrequency, {0, 0, -9.81});
+                              double periods, bool lab) {
+  auto c = makeCase(columnToml(pressureAtm * kAtm, viscosity, timeStep) + frameToml(lab, "both"), kColumn, kAmplitude,
+                    kFrequency, {0, 0, -9.81});
   CaseResult r;
   r.name = name;
   r.details.push_back(fmt("p = %g atm", pressureAtm) + fmt(", mu = %g Pa s", viscosity) + fmt(", DT = %g s", timeStep) +
-                      fmt(", %g periods", periods));
+                      fmt(", %g periods", periods) +
+                      (lab ? fmt(", lab frame: rigid box through a fixed grid of %.4g mm cells", 1e3 * c->model.gas.cellSize[2]) : ""));
   return runVibratedColumn(r, *c, 0.0, periods);
 }
 
-CaseResult verifyFluidizedColumn(double periods) {
-  auto c = makeCase(columnToml(kAtm, 1.8e-5, 2.5e-5) +
+CaseResult verifyFluidizedColumn(double periods, bool lab) {
+  // lab frame: the inflow plate moves, the pressure cells at the top stay in place (§2.3.4)
+  auto c = makeCase(columnToml(kAtm, 1.8e-5, 2.5e-5) + frameToml(lab, "bottom") +
                         "boundary.bottom = \"inflow\"\nboundary.bottom_velocity = 0.20\nboundary.top = \"pressure\"\n",
                     kColumn, kAmplitude, kFrequency, {0, 0, -9.81});
-  for (double& u : c->state.gas.velocity[2]) u = 0.20;  // established inflow at t = 0
+  if (!lab)
+    for (double& u : c->state.gas.velocity[2]) u = 0.20;  // established inflow at t = 0 (lab: set by initGasState)
   CaseResult r;
   r.name = "G3";
-  r.details.push_back("inflow 0.20 m/s at the bottom, prescribed pressure at the top");
+  r.details.push_back(std::string("inflow 0.20 m/s at the bottom, prescribed pressure at the top") +
+                      (lab ? " (lab frame: moving inflow plate, fixed top)" : ""));
   return runVibratedColumn(r, *c, 0.20, periods);
 }
 
-CaseResult verifyOpenColumn(double periods) {
-  auto c = makeCase(columnToml(kAtm, 1.8e-5, 2.5e-5) + "boundary.bottom = \"pressure\"\nboundary.top = \"pressure\"\n",
+CaseResult verifyOpenColumn(double periods, bool lab) {
+  // lab frame: the open ends are fixed at the grid edges (§2.3.4), so nothing cuts the grid
+  auto c = makeCase(columnToml(kAtm, 1.8e-5, 2.5e-5) + frameToml(lab, "none") +
+                        "boundary.bottom = \"pressure\"\nboundary.top = \"pressure\"\n",
                     kColumn, kAmplitude, kFrequency, {0, 0, 0});
   const GasGrid g(c->model.gas);
   // gas at rest in the lab: box-frame velocity -v_box(0)
-  for (double& u : c->state.gas.velocity[2]) u = -boxMotionAt(c->model.vibration, 0).v;
+  for (double& u : c->state.gas.velocity[2]) u = lab ? 0.0 : -boxMotionAt(c->model.vibration, 0).v;
   const long long steps = std::llround(periods / kFrequency / c->model.gas.timeStep);
   double maxU = 0, maxGrad = 0;
   for (long long s = 0; s < steps; ++s) {
@@ -178,14 +225,17 @@ CaseResult verifyOpenColumn(double periods) {
   r.pass = maxU < 1e-6 && maxGrad < 1e-3;
   r.measured = fmt("max|u|=%.2e m/s", maxU) + fmt(" max|dp/dz|=%.2e Pa/m", maxGrad);
   r.target = "<1e-6 m/s, <1e-3 Pa/m";
-  r.details.push_back(fmt("pressure top and bottom, g = 0, lab-frame gas at rest at t = 0, %g periods", periods));
+  r.details.push_back(fmt("pressure top and bottom, g = 0, lab-frame gas at rest at t = 0, %g periods", periods) +
+                      (lab ? " (lab frame: the open ends stay at the grid edges)" : ""));
   r.csvHeader = "max_abs_u_m_s,max_abs_dpdz_Pa_m";
   r.csvRows.push_back(fmt("%.6e", maxU) + "," + fmt("%.6e", maxGrad));
   return r;
 }
 
-CaseResult verifyMassConservation(double seconds) {
-  auto c = makeCase(columnToml(kAtm, 1.8e-5, 2.5e-5), kColumn, kAmplitude, kFrequency, {0, 0, -9.81});
+CaseResult verifyMassConservation(double seconds, bool lab) {
+  auto c = makeCase(columnToml(kAtm, 1.8e-5, 2.5e-5) + frameToml(lab, "both"), kColumn, kAmplitude, kFrequency, {0, 0, -9.81});
+  GasLayers layers = gasLayers(*c);
+  long long layerChanges = 0;
   const double DT = c->model.gas.timeStep, m0 = gasMass(c->model, c->state);
   const long long steps = std::llround(seconds / DT), every = std::max(1LL, std::llround(0.01 / DT));
   CaseResult r;
@@ -195,19 +245,79 @@ CaseResult verifyMassConservation(double seconds) {
   for (long long s = 1; s <= steps; ++s) {
     c->state.time += DT;
     solveGas(c->model, c->state, c->work);
+    const GasLayers now = gasLayers(*c);
+    layerChanges += std::abs(now.first - layers.first) + std::abs(now.last - layers.last);
+    layers = now;
     const double change = std::fabs(gasMass(c->model, c->state) - m0) / m0;
     maxChange = std::max(maxChange, change);
     if (s % every == 0) r.csvRows.push_back(fmt("%.6f", c->state.time) + "," + fmt("%.6e", change));
   }
-  r.pass = maxChange < 1e-12;
+  // lab frame: the bound (thesis: 1e-9 % over 7 s with cell changes)
+  const double bound = lab ? 1e-11 : 1e-12;
+  r.pass = maxChange < bound;
   r.measured = fmt("%.3e", maxChange);
-  r.target = "<1e-12";
+  r.target = lab ? "<1e-11" : "<1e-12";
   r.details.push_back(fmt("closed vibrated column, %g s simulated", seconds) +
                       fmt(", gas cells/s %.3e", gasStats(c->model, c->state, c->work).cellsPerSecond));
+  if (lab) r.details.push_back("lab frame: " + std::to_string(layerChanges) + " cell-layer changes (removed + added)");
   return r;
 }
 
-CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells) {
+CaseResult verifyPiston(const std::string& name, double frequency, double amplitude, int cellsZ, double periods) {
+  // only the bottom plate moves, under a fixed column open at the top (thesis §2.3.4): the gas
+  // column follows the plate, u_z = v_plate and dp/dz = rho (g - a_plate) as in G3 without inflow
+  std::string toml = columnToml(kAtm, 1.8e-5, 2.5e-5) + frameToml(true, "bottom") + "boundary.top = \"pressure\"\n";
+  const std::string cells = "cells = [25, 1, 25]";
+  toml.replace(toml.find(cells), cells.size(), "cells = [25, 1, " + std::to_string(cellsZ) + "]");
+  auto c = makeCase(toml, kColumn, amplitude, frequency, {0, 0, -9.81});
+  CaseResult r;
+  r.name = name;
+  const double h = c->model.gas.cellSize[2];
+  r.details.push_back(fmt("lab-frame piston: f = %g Hz", frequency) + fmt(", A = %.3g mm", 1e3 * amplitude) +
+                      fmt(" = %.2f cells", amplitude / h) + fmt(", Gamma = %.2f", c->model.vibration.gamma(9.81)) +
+                      fmt(", %g periods, open top", periods));
+  return runVibratedColumn(r, *c, 0.0, periods);
+}
+
+CaseResult verifyPlateNearCellTop(double periods) {
+  // a rigid box whose bottom plate turns 1e-3 cell heights under a cell top, amplitude 10 cells:
+  // DZ = 0.4 mm, A = 4 mm, gap 19.001 cells, grid bottom 0.999 cells under the lowest plate position;
+  // 250 Hz with DT = 2.5e-5 s (the plate moves up to 4 % of a cell per step)
+  const double h = 0.4e-3, A = 10 * h, delta = (1 - 1e-3) * h, L = 20 * h - delta;
+  auto c = makeCase("pressure = 101325\nviscosity = 1.8e-5\ncells = [4, 1, 40]\ntime_step = 2.5e-5\n" + frameToml(true, "both") +
+                        "grid_bottom = " + fmt("%.17g", -delta) + "\n",
+                    {4 * 3.3e-4, 6.5e-4, L}, A, 250, {0, 0, -9.81});
+  const GasModel& gas = c->model.gas;
+  const double DT = gas.timeStep, m0 = gasMass(c->model, c->state);
+  const long long steps = std::llround(periods / 250.0 / DT);
+  GasLayers layers = gasLayers(*c);
+  long long layerChanges = 0;
+  double maxChange = 0, minOpen = 1;
+  bool finite = true;
+  for (long long n = 1; n <= steps; ++n) {
+    c->state.time += DT;
+    solveGas(c->model, c->state, c->work);
+    const GasLayers now = gasLayers(*c);
+    layerChanges += std::abs(now.first - layers.first) + std::abs(now.last - layers.last);
+    layers = now;
+    minOpen = std::min(minOpen, c->state.gas.wallFraction[now.first]);
+    maxChange = std::max(maxChange, std::fabs(gasMass(c->model, c->state) - m0) / m0);
+    for (double p : c->state.gas.pressure) finite = finite && std::isfinite(p);
+  }
+  CaseResult r;
+  r.name = "G4-stress";
+  r.pass = finite && maxChange < 1e-11;
+  r.measured = fmt("mass change %.3e", maxChange) + (finite ? ", finite" : ", NaN");
+  r.target = "<1e-11, no NaN";
+  r.details.push_back(fmt("lab frame, A = %.0f cells", A / gas.cellSize[2]) + fmt(", plate to %.1e cells under a cell top", 1e-3) +
+                      fmt(", %g periods at 250 Hz", periods) + ", " + std::to_string(layerChanges) + " cell-layer changes" +
+                      fmt(", smallest eps_wall of the lowest gas layer %.2e", minOpen));
+  r.csvHeader = "periods,relative_mass_change,layer_changes";
+  r.csvRows.push_back(fmt("%g", periods) + "," + fmt("%.6e", maxChange) + "," + std::to_string(layerChanges));
+  return r;
+}
+
+CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells, bool lab) {
   constexpr double d = 1e-3, h = 8e-3, U = 1.0, mu = 1.8e-5;
   const double epsBed = 1 - M_PI / 6;  // simple cubic lattice
   CaseResult r;
@@ -217,22 +327,29 @@ CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int m
   double worst = 0;
   int checked = 0;
   for (double shift : shifts) {
+    // box frame: the lattice raised by shift x h above the distributor at the box bottom. Lab frame
+    // (thesis §2.4.2, table 2.1): the inflow plate at shift x h inside the lowest cell (the grid
+    // starts below it), the lattice resting on the plate
     const double z0 = shift * h;
     auto lattice = [&](State& s) {
+      const double base = lab ? 0.0 : z0;
       for (int k = 0; k < 96; ++k)
         for (int b = 0; b < 4; ++b)
-          for (int a = 0; a < 8 * columns; ++a) addParticle(s, {(a + 0.5) * d, (b + 0.5) * d, z0 + (k + 0.5) * d}, 0.5 * d, 0);
+          for (int a = 0; a < 8 * columns; ++a) addParticle(s, {(a + 0.5) * d, (b + 0.5) * d, base + (k + 0.5) * d}, 0.5 * d, 0);
     };
+    const std::string labKeys = lab ? frameToml(true, "none") + "grid_bottom = " + fmt("%.17g", -z0) + "\n" : "";
     auto c = makeCase("pressure = 101325\ntemperature = 300\nviscosity = 1.8e-5\ncells = [" + std::to_string(columns) +
                           ", 1, 25]\ntime_step = 2.5e-5\nboundary.bottom = \"inflow\"\nboundary.bottom_velocity = 1.0\n"
-                          "boundary.top = \"pressure\"\nboundary.top_pressure = 101325\n",
-                      {columns * h, 4e-3, 0.2}, 0, 0, {0, 0, 0}, lattice);
+                          "boundary.top = \"pressure\"\nboundary.top_pressure = 101325\n" + labKeys,
+                      {columns * h, 4e-3, lab ? 0.2 - z0 : 0.2}, 0, 0, {0, 0, 0}, lattice);
     const GasGrid g(c->model.gas);
     GasState& s = c->state.gas;
-    for (int k = 0; k <= g.n[2]; ++k)
+    // eps of the flux through z faces: eps_em in the lab frame (eq. 2.33)
+    auto epsZ = [&](int cell) { return lab ? s.voidFraction[cell] / s.wallFraction[cell / g.n[0]] : s.voidFraction[cell]; };
+    for (int k = lab ? 1 : 0; k <= g.n[2]; ++k)
       for (int i = 0; i < g.n[0]; ++i) {
         const int below = std::max(k - 1, 0), above = std::min(k, g.n[2] - 1);
-        const double epsF = 0.5 * (s.voidFraction[g.cell(i, 0, below)] + s.voidFraction[g.cell(i, 0, above)]);
+        const double epsF = 0.5 * (epsZ(g.cell(i, 0, below)) + epsZ(g.cell(i, 0, above)));
         s.velocity[2][g.face(2, i, 0, k)] = U / epsF;
       }
     std::vector<double> previous = s.pressure;
@@ -249,10 +366,12 @@ CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int m
     double shiftWorst = 0;
     for (int k = 1; k < g.n[2]; ++k) {
       const int i = g.n[0] / 2;
-      const bool inside = (k - 1 - guardCells) * h >= z0 - 1e-12 && (k + 1 + guardCells) * h <= z0 + 96 * d + 1e-12;
+      // lab frame: the lowest cell is cut by the plate and its gas region lies wholly in the bed
+      const bool lower = lab ? k - 1 - guardCells >= 0 : (k - 1 - guardCells) * h >= z0 - 1e-12;
+      const bool inside = lower && (k + 1 + guardCells) * h <= z0 + 96 * d + 1e-12;
       const double dp = (s.pressure[g.cell(i, 0, k)] - s.pressure[g.cell(i, 0, k - 1)]) / h;
       const double rho = 0.5 * (s.density[g.cell(i, 0, k)] + s.density[g.cell(i, 0, k - 1)]);
-      const double epsF = 0.5 * (s.voidFraction[g.cell(i, 0, k)] + s.voidFraction[g.cell(i, 0, k - 1)]);
+      const double epsF = 0.5 * (epsZ(g.cell(i, 0, k)) + epsZ(g.cell(i, 0, k - 1)));
       const double Us = epsF * s.velocity[2][g.face(2, i, 0, k)];  // local superficial velocity
       const double e3 = epsBed * epsBed * epsBed, phi = 1 - epsBed;
       // Ergun (eq. 2.12 lower branch integrated over the bed) plus the convective acceleration
@@ -288,9 +407,10 @@ CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int m
   return r;
 }
 
-CaseResult verifyTerminalVelocity(const std::string& name, double density, double diameter, double seconds) {
+CaseResult verifyTerminalVelocity(const std::string& name, double density, double diameter, double seconds, bool lab) {
   const double R = 0.5 * diameter, mass = density * 4.0 / 3.0 * M_PI * R * R * R;
-  auto c = makeCase("pressure = 101325\ntemperature = 293.15\nviscosity = 1.8e-5\ncells = [1, 1, 2]\ntime_step = 2.5e-5\n",
+  auto c = makeCase("pressure = 101325\ntemperature = 293.15\nviscosity = 1.8e-5\ncells = [1, 1, 2]\ntime_step = 2.5e-5\n" +
+                        frameToml(lab, "none"),
                     {2e-2, 2e-2, 4e-2}, 0, 0, {0, 0, -9.81},
                     [&](State& s) { addParticle(s, {1e-2, 1e-2, 1e-2}, R, 1 / mass); });
   const GasModel& gas = c->model.gas;
@@ -542,29 +662,32 @@ CaseResult verifyClosures() {
   return r;
 }
 
-std::vector<std::string> verifyCaseNames() { return {"G1", "G2", "G3", "G4", "P1", "P2", "P3", "P4"}; }
+std::vector<std::string> verifyCaseNames(bool lab) {
+  if (lab) return {"G1", "G2", "G3", "G4", "P1", "P2", "P4"};  // P3 needs lab-frame particles
+  return {"G1", "G2", "G3", "G4", "P1", "P2", "P3", "P4"};
+}
 
-std::vector<CaseResult> runVerifyCase(const std::string& name) {
+std::vector<CaseResult> runVerifyCase(const std::string& name, bool lab) {
   std::vector<CaseResult> out;
   const std::vector<double> shifts = {0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875};
   if (name == "G1") {
-    out.push_back(verifyClosedColumn("G1", 1.0, 1.8e-5, 2.5e-5, 2));
-    out.push_back(verifyClosedColumn("G1-0.01atm", 0.01, 1.8e-5, 5e-6, 2));
-    out.push_back(verifyClosedColumn("G1-100atm", 100, 1.8e-5, 2.5e-5, 2));
-    out.push_back(verifyClosedColumn("G1-mu100", 1.0, 1.8e-3, 5e-6, 2));
+    out.push_back(verifyClosedColumn("G1", 1.0, 1.8e-5, 2.5e-5, 2, lab));
+    out.push_back(verifyClosedColumn("G1-0.01atm", 0.01, 1.8e-5, 5e-6, 2, lab));
+    out.push_back(verifyClosedColumn("G1-100atm", 100, 1.8e-5, 2.5e-5, 2, lab));
+    out.push_back(verifyClosedColumn("G1-mu100", 1.0, 1.8e-3, 5e-6, 2, lab));
   } else if (name == "G2") {
-    out.push_back(verifyOpenColumn(2));
+    out.push_back(verifyOpenColumn(2, lab));
   } else if (name == "G3") {
-    out.push_back(verifyFluidizedColumn(2));
+    out.push_back(verifyFluidizedColumn(2, lab));
   } else if (name == "G4") {
-    out.push_back(verifyMassConservation(7.0));
+    out.push_back(verifyMassConservation(7.0, lab));
   } else if (name == "P1") {
-    out.push_back(verifyPackedBed(8, shifts, 4000, 0));
+    out.push_back(verifyPackedBed(8, shifts, 4000, 0, lab));
   } else if (name == "P2") {
-    out.push_back(verifyTerminalVelocity("P2-glass-110um", 2525, 110e-6, 1.0));
-    out.push_back(verifyTerminalVelocity("P2-bronze-110um", 8900, 110e-6, 3.0));
-    out.push_back(verifyTerminalVelocity("P2-glass-1mm", 2525, 1e-3, 6.0));
-  } else if (name == "P3") {
+    out.push_back(verifyTerminalVelocity("P2-glass-110um", 2525, 110e-6, 1.0, lab));
+    out.push_back(verifyTerminalVelocity("P2-bronze-110um", 8900, 110e-6, 3.0, lab));
+    out.push_back(verifyTerminalVelocity("P2-glass-1mm", 2525, 1e-3, 6.0, lab));
+  } else if (name == "P3" && !lab) {
     out.push_back(verifyFluidizedBed(kFluidizedBed));
     out.push_back(verifyFluidizedBed(kFluidizedBedLong));
     out.push_back(verifyHeldSuspension("P3-held", 0.5e-3, 1.0, 8));

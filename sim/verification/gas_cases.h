@@ -16,17 +16,26 @@ struct CaseResult {
 };
 
 // G1: closed vibrated empty column (25 x 1 x 25 cells, A = 0.9 mm, f = 55 Hz).
+// lab = true: the same cases with the grid fixed in the lab and the plates moving through it
+// (thesis §2.3; GasModel::frame), cells of the lab grid cut and changed as the plates move.
 CaseResult verifyClosedColumn(const std::string& name, double pressureAtm, double viscosity, double timeStep,
-                              double periods);
-CaseResult verifyOpenColumn(double periods);          // G2: pressure top and bottom, g = 0
-CaseResult verifyFluidizedColumn(double periods);     // G3: inflow 0.20 m/s bottom, pressure top
-CaseResult verifyMassConservation(double seconds);    // G4
+                              double periods, bool lab = false);
+CaseResult verifyOpenColumn(double periods, bool lab = false);        // G2: pressure top and bottom, g = 0
+CaseResult verifyFluidizedColumn(double periods, bool lab = false);   // G3: inflow 0.20 m/s bottom, pressure top
+CaseResult verifyMassConservation(double seconds, bool lab = false);  // G4
+// lab frame only: a piston (bottom plate moving under a fixed column, open top) of 25 x 1 x cellsZ
+// cells, checked like G3 without inflow; and the stress case of issue 8 (plate turning 1e-3 cells
+// under a cell top, amplitude 10 cells): mass change and finiteness over `periods`
+CaseResult verifyPiston(const std::string& name, double frequency, double amplitude, int cellsZ, double periods);
+CaseResult verifyPlateNearCellTop(double periods);
 // P1: packed simple-cubic bed, d = 1 mm, 1 m/s; `columns` of the 8 cell columns (8 = thesis size),
 // the lattice raised by shift x 8 mm. Checked: faces whose two cells, and `guardCells` more on
-// each side, lie fully inside the bed (0 = the thesis criterion).
-CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells);
+// each side, lie fully inside the bed (0 = the thesis criterion). Lab frame: the inflow plate at
+// shift x 8 mm inside the lowest cell, the lattice on it (thesis table 2.1).
+CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells, bool lab = false);
 // P2: single sphere settling in still air (position held, velocity integrated).
-CaseResult verifyTerminalVelocity(const std::string& name, double density, double diameter, double seconds);
+CaseResult verifyTerminalVelocity(const std::string& name, double density, double diameter, double seconds,
+                                  bool lab = false);
 // P3: a bed of glass spheres d = 1 mm in a 15 x 5 mm box (5 x 1 x cellsZ cells) fluidized by
 // `inflow` (compileScene + step()); time-averaged pressure drop from the distributor to a layer
 // above the bed over the last `average` s of `seconds` (the start-up before is not averaged).
@@ -50,7 +59,8 @@ CaseResult verifyHeldSuspension(const std::string& name, double diameter, double
 CaseResult verifyClosures();                          // P4
 
 // every case by name at the thesis sizes ("all" runs them in this order)
-std::vector<std::string> verifyCaseNames();
-std::vector<CaseResult> runVerifyCase(const std::string& name);
+// (lab: the lab-frame set, without P3, which needs lab-frame particles)
+std::vector<std::string> verifyCaseNames(bool lab = false);
+std::vector<CaseResult> runVerifyCase(const std::string& name, bool lab = false);
 
 }  // namespace vibrobed::sim
