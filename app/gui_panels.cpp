@@ -136,6 +136,7 @@ void viewPanel(GuiSession& s, const render::LegendRange& particleLegend) {
   ImGui::Checkbox("walls", &v.walls);
   ImGui::BeginDisabled(!s.model.gas.enabled);
   ImGui::Checkbox("gas arrows", &v.gasArrows);
+  ImGui::Checkbox("gas cells (lab frame: cut / wall cells)", &v.gasCells);
   float scale = float(v.arrowScale);
   if (ImGui::SliderFloat("arrow scale [m per m/s]", &scale, 1e-5f, 1e-1f, "%.2g", ImGuiSliderFlags_Logarithmic))
     v.arrowScale = scale;

@@ -166,6 +166,7 @@ int runGuiCommand(GuiSession& s, const std::string& line) {
     if (a != "front" && a != "orbit") throw std::runtime_error("'" + line + "': camera front|orbit");
     s.camera.mode = a == "orbit" ? render::CameraMode::Orbit : render::CameraMode::Front;
   } else if (verb == "arrows") s.view.gasArrows = onOff(a);
+  else if (verb == "cells") s.view.gasCells = onOff(a);
   else if (verb == "clip") {
     s.view.clip = onOff(a);
     if (!b.empty()) s.view.clipOffset = number(b);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/gas/moving_walls.h"
 #include "sim/vibration.h"
 
 namespace vibrobed::render {
@@ -123,6 +124,41 @@ void addWalls(const sim::Model& model, double boxZ, DrawList& out) {
       addBlock({0, 0, boxZ - t}, {L.x, L.y, boxZ}, kPlateColor, out);
     }
   }
+}
+
+// lab-frame debug overlay (thesis §2.3): the x-z outline of every cell a plate cuts (orange), a
+// cross over every wall cell taken out of the update (grey), the plates' lab positions (red), on
+// the front face y = 0
+void addCellOverlay(const GasGrid& g, double boxZ, DrawList& out) {
+  if (!g.wallFraction || static_cast<int>(g.wallFraction->size()) != g.nz) return;
+  const std::array<float, 4> cut{1.0f, 0.55f, 0.1f, 1.0f}, wall{0.45f, 0.45f, 0.45f, 1.0f}, plate{0.9f, 0.1f, 0.1f, 1.0f};
+  auto line = [&](double x0, double z0, double x1, double z1, const std::array<float, 4>& c) {
+    push3(out.lines, x0, 0.0, z0 + boxZ);
+    push3(out.lines, x1, 0.0, z1 + boxZ);
+    push4(out.lineColors, c);
+    push4(out.lineColors, c);
+  };
+  for (int k = 0; k < g.nz; ++k) {
+    const double open = (*g.wallFraction)[k];
+    const bool inactive = !sim::layerActive(open), isCut = !inactive && open < 1;
+    if (!inactive && !isCut) continue;
+    for (int i = 0; i < g.nx; ++i) {
+      const double x0 = g.origin.x + i * g.cellSize.x, x1 = x0 + g.cellSize.x;
+      const double z0 = g.origin.z + k * g.cellSize.z, z1 = z0 + g.cellSize.z;
+      if (isCut) {
+        line(x0, z0, x1, z0, cut);
+        line(x1, z0, x1, z1, cut);
+        line(x1, z1, x0, z1, cut);
+        line(x0, z1, x0, z0, cut);
+      } else {
+        line(x0, z0, x1, z1, wall);
+        line(x0, z1, x1, z0, wall);
+      }
+    }
+  }
+  const double x1 = g.origin.x + g.nx * g.cellSize.x;
+  line(g.origin.x, g.plateBottom, x1, g.plateBottom, plate);
+  line(g.origin.x, g.plateTop, x1, g.plateTop, plate);
 }
 
 // the field averaged over y (or one y slice), colormapped, on the back of the box
@@ -275,6 +311,7 @@ DrawList buildDrawList(const sim::Model& model, const sim::State& state, const V
   if (gas && gas->cells() > 0) {
     if (view.field != FieldQuantity::None) addField(*gas, view, boxZ, model.box, out);
     if (view.gasArrows) addArrows(*gas, view, boxZ, out);
+    if (view.gasCells) addCellOverlay(*gas, boxZ, out);
   }
   return out;
 }

@@ -24,6 +24,9 @@ struct GasGrid {
   const std::vector<double>* voidFraction = nullptr;  // epsilon [-] (cells), may be null
   const std::vector<double>* pressure = nullptr;      // p [Pa] (cells), may be null
   const std::vector<sim::Vec3>* velocity = nullptr;   // u_g [m/s] (cells), may be null
+  // lab-frame gas (thesis §2.3): eps_wall per z layer (eq. 2.32), null in the box frame
+  const std::vector<double>* wallFraction = nullptr;
+  double plateBottom = 0, plateTop = 0;  // lab-frame plate positions, box frame of this time [m]
   int cells() const { return nx * ny * nz; }
 };
 
@@ -42,6 +45,7 @@ struct ViewOptions {
   int fieldSlice = -1;              // y index of the field slice, -1 = average over y
   float fieldOpacity = 0.85f;
   bool boxFrame = false;            // a camera fixed to the box: the box motion z is not added
+  bool gasCells = false;            // lab-frame debug overlay: cut cells, wall (inactive) cells, plates
   std::array<float, sim::kMaxSpecies> darkFraction{0.25f, 0.25f, 0.25f, 0.25f,
                                                    0.25f, 0.25f, 0.25f, 0.25f};  // Tracers, by id
 };

@@ -1,7 +1,10 @@
-// GasView: cell-centred lab-frame gas velocity (box velocity added) for the arrow and field passes.
+// GasView: cell-centred lab-frame gas velocity (box velocity added in the box frame) for the arrow
+// and field passes; in the lab frame the fixed grid's origin and the wall fractions for the overlay.
 #include "render/gas_view.h"
 
 #include "sim/gas/flow_solver.h"
+#include "sim/gas/moving_walls.h"
+#include "sim/vibration.h"
 
 namespace vibrobed::render {
 
@@ -15,6 +18,16 @@ const GasGrid* GasView::update(const sim::Model& model, const sim::State& state)
   grid_.nz = g.cells[2];
   grid_.cellSize = {g.cellSize[0], g.cellSize[1], g.cellSize[2]};
   grid_.origin = {0, 0, 0};
+  grid_.wallFraction = nullptr;
+  if (g.labFrame()) {
+    // the grid is fixed in the lab: its origin in the box frame of this time
+    const double boxZ = sim::boxMotionAt(model.vibration, state.time).z;
+    grid_.origin.z = g.gridBottom - boxZ;
+    grid_.wallFraction = &state.gas.wallFraction;
+    const sim::PlatePositions p = sim::platePositionsAt(model, state.time);
+    grid_.plateBottom = grid_.origin.z + p.bottom;
+    grid_.plateTop = grid_.origin.z + p.top;
+  }
   grid_.voidFraction = &state.gas.voidFraction;
   grid_.pressure = &state.gas.pressure;
   grid_.velocity = &velocity_;
