@@ -19,6 +19,11 @@
 //    change by drag over one DT is at most (u - v) DT c/m / (1 + DT c/m) < |u - v|: no overshoot
 //    however stiff. The price is a one-DT lag and a drag reduced by 1/(1 + DT/tau_p), negligible
 //    for the thesis particles (DT/tau_p < 1e-3).
+//  * lab-frame gas (GasModel::frame, rigid box only): the particles stay in the box frame, whose
+//    dynamics with m (g - a_box) are those of the lab frame with the plates moving as bodies of
+//    infinite mass (eq. 2.10 with the wall velocity: contacts depend on relative positions and
+//    velocities only); the exchange takes their lab positions and velocities (toLabFrame), and
+//    F_d = c' (u - v) is the same in both frames.
 #include "sim/coupling/drag.h"
 
 #include <algorithm>
@@ -107,7 +112,18 @@ void buildCellCoupling(const Model& model, const State& state, const GasGrid& g,
             layerShares(gas, plates, k, sLo, sHi);
             t.twiceShareLo[d] = 2 * sLo;
             t.twiceShareHi[d] = 2 * sHi;
-            t.velocity[d] = sLo * t.lo[d] * s.velocity[d][t.faceLo[d]] + sHi * t.hi[d] * s.velocity[d][faceHi];
+            // on the side of a plate the gas moves with the plate (plus the inflow through it),
+            // not with the extrapolated ghost of eq. 2.37, which is for the solver's stencils
+            auto faceVelocity = [&](int f, bool solved, bool low) {
+              if (solved) return s.velocity[d][f];
+              if (low) {
+                const double inflow = gas.boundary[kBottom].type == GasBoundary::Inflow ? gas.boundary[kBottom].inflowVelocity : 0.0;
+                return plates.vBottom + inflow / t.eps;
+              }
+              return plates.vTop;
+            };
+            t.velocity[d] = sLo * t.lo[d] * faceVelocity(t.faceLo[d], t.solvedLo[d], true) +
+                            sHi * t.hi[d] * faceVelocity(faceHi, t.solvedHi[d], false);
           } else {
             t.velocity[d] = 0.5 * (t.lo[d] * s.velocity[d][t.faceLo[d]] + t.hi[d] * s.velocity[d][faceHi]);
           }
@@ -121,8 +137,24 @@ void buildCellCoupling(const Model& model, const State& state, const GasGrid& g,
           };
           double grad = 0;
           if (lab && d == 2 && t.solvedLo[d] != t.solvedHi[d]) {
-            // a cell next to a lab-frame plate: the gradient of its solved face
-            grad = t.solvedLo[d] ? faceGradient(g, s, d, ijk) : faceGradient(g, s, d, hi);
+            // a cell cut by a lab-frame plate: the solved face's gradient over the part of its gas
+            // region on that side of the centre; between the plate and the centre the momentum
+            // balance of that gas, which moves with the plate: its drag reaction (the plate face's
+            // beta, per the volume span A of that part) and rho (g - a_plate), as fixedGradient
+            const bool below = !t.solvedLo[d];  // the plate is under the cell
+            const int f = below ? t.faceLo[d] : faceHi;
+            const double h = g.h[2], centre = (k + 0.5) * h;
+            const double span = below ? centre - plates.bottom : plates.top - centre;
+            const double aPlate = (below ? gas.bottomMoves : gas.topMoves) ? boxMotionAt(model.vibration, state.time).a : 0.0;
+            const double solved = below ? faceGradient(g, s, d, hi) : faceGradient(g, s, d, ijk);
+            double sLo, sHi;
+            layerShares(gas, plates, k, sLo, sHi);
+            const double sPlate = below ? sLo : sHi;
+            const double atPlate =
+                span > 0 ? -(s.beta[d][f] * s.velocity[d][f] - s.betaVelocity[d][f]) * h / (span * t.eps) +
+                               t.rho * (model.gravity.z - aPlate)
+                         : 0.0;
+            grad = sPlate * atPlate + (1 - sPlate) * solved;
           } else if (!(d == 1 && gas.twoDimensional())) {
             const double gl = t.solvedLo[d] ? faceGradient(g, s, d, ijk) : fixedGradient(t.faceLo[d]);
             const double gh = t.solvedHi[d] ? faceGradient(g, s, d, hi) : fixedGradient(faceHi);
@@ -150,6 +182,12 @@ void ensureParticleWeights(const Model& model, const State& state, Workspace& wo
 
 }  // namespace
 
+void toLabFrame(const Model& model, double t, std::vector<Vec3>& position, std::vector<Vec3>& velocity) {
+  const BoxMotion box = boxMotionAt(model.vibration, t);  // eqs. 2.22-2.23
+  for (Vec3& x : position) x.z += box.z;
+  for (Vec3& v : velocity) v.z += box.v;
+}
+
 void mapDragToGrid(const Model& model, State& state, Workspace& work) {
   const GasModel& gas = model.gas;
   const GasGrid g(gas);
@@ -160,6 +198,7 @@ void mapDragToGrid(const Model& model, State& state, Workspace& work) {
   buildCellCoupling(model, state, g, bodyAcceleration(model, state), table);
   s.couplingPosition = state.position;
   s.couplingVelocity = state.velocity;
+  if (gas.labFrame()) toLabFrame(model, state.time, s.couplingPosition, s.couplingVelocity);
   s.dragCoefficient.resize(n);
   ensureParticleWeights(model, state, work);
   const GasParticleWeights& pw = work.gas.particleWeights;

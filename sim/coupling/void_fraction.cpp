@@ -65,7 +65,14 @@ void computeParticleWeights(const Model& model, const std::vector<Vec3>& positio
 void computeVoidFraction(const Model& model, State& state, Workspace& work) {
   const GasGrid g(model.gas);
   GasParticleWeights& pw = work.gas.particleWeights;
-  computeParticleWeights(model, state.position, state.radius, state.nParticles, pw);
+  if (model.gas.labFrame() && state.nParticles > 0) {
+    // the lab-frame grid sees the particles at their lab positions (box frame + z_box(t))
+    std::vector<Vec3> position = state.position, velocity;
+    toLabFrame(model, state.time, position, velocity);
+    computeParticleWeights(model, position, state.radius, state.nParticles, pw);
+  } else {
+    computeParticleWeights(model, state.position, state.radius, state.nParticles, pw);
+  }
   std::vector<double> solid(g.nCells(), 0.0);
   for (int p = 0; p < state.nParticles; ++p) {
     const double R = state.radius[p], volume = 4.0 / 3.0 * M_PI * R * R * R;

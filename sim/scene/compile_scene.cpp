@@ -296,11 +296,12 @@ Compiled compileScene(const Scene& scene) {
                   std::to_string(failed) + " of " + std::to_string(total) + " particles do not fit in the box (" +
                       formatNumber(m.box.size.x) + " x " + formatNumber(m.box.size.y) + " x " + formatNumber(m.box.size.z) + " m)");
   }
-  // lab frame (§2.3): the gas grid and the plates are in; particles would need the moving plates
-  // in the contact law and lab-frame positions in every consumer, which are not there yet
-  if (m.gas.enabled && m.gas.labFrame() && st.nParticles > 0)
-    throw r.error("gas.frame", "\"box\" for scenes with particles (\"lab\": gas-only scenes, species count 0)",
-                  "lab-frame particles are not implemented: the lab frame runs the gas alone");
+  // lab-frame gas (§2.3) with particles: the rigid box only. The particles stay in the box frame
+  // (coupling/drag.cpp); with one plate fixed in the lab the box frame is no rigid frame and the
+  // plates would have to move relative to each other in the contact law, which is not implemented
+  if (m.gas.enabled && m.gas.labFrame() && st.nParticles > 0 && !(m.gas.bottomMoves && m.gas.topMoves))
+    throw r.error("gas.moving_walls", "\"both\" for scenes with particles (a piston: gas only, species count 0)",
+                  "particles between plates that move relative to each other are not implemented");
   // the run starts settling at t = -settle_time; the vibration starts at vibration.start_time >= 0
   m.vibration.startTime = vibStart;
   st.time = -m.settleTime;

@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "sim/errors.h"
+#include "sim/gas/flow_solver.h"
+#include "sim/step.h"
+#include "sim/workspace.h"
 #include "sim/gas/compile_gas.h"
 #include "sim/gas/moving_walls.h"
 #include "sim/scene/compile_scene.h"
@@ -104,7 +107,7 @@ TEST(MovingWalls, LabFrameSceneErrors) {
   EXPECT_THROW(compileGas(reader, m), SceneError);
 }
 
-TEST(MovingWalls, LabFrameWithParticlesIsRefused) {
+TEST(MovingWalls, LabFramePistonWithParticlesIsRefused) {
   const std::string scene = R"([box]
 size = [2e-3, 1e-3, 4e-3]
 [[species]]
@@ -116,13 +119,14 @@ frequency = 55
 amplitude = 1e-4
 [gas]
 frame = "lab"
+moving_walls = "bottom"
 cells = [4, 1, 8]
 )";
   try {
     compileScene(parseScene(scene, "lab.toml"));
-    FAIL() << "lab frame with particles compiled";
+    FAIL() << "lab-frame piston with particles compiled";
   } catch (const SceneError& e) {
-    EXPECT_EQ(e.key, "gas.frame");
+    EXPECT_EQ(e.key, "gas.moving_walls");
   }
 }
 
@@ -204,4 +208,88 @@ TEST(MovingWallsStress, PlateNearACellTopTenThousandPeriods) {
   const CaseResult r = verifyPlateNearCellTop(1e4);
   report(r);
   EXPECT_TRUE(r.pass);
+}
+
+namespace {
+// a small S1-like bed (thesis ch. 4 parameters) in a rigid box, box- or lab-frame gas
+std::string smallBed(const std::string& gasExtra) {
+  return R"([scene]
+seed = 3
+[box]
+size = [1.32e-3, 0.65e-3, 5e-3]
+[[species]]
+name = "bronze"
+density = 8900
+radius = 55e-6
+count = 100
+[[species]]
+name = "glass"
+density = 2525
+radius = 55e-6
+count = 300
+[contact]
+normal_stiffness = 20.0
+restitution_normal = 0.97
+restitution_tangential = 0.33
+friction = 0.1
+[vibration]
+frequency = 55.0
+amplitude = 0.9e-3
+[packing]
+settle_time = 0.02
+[check]
+max_overlap = 0.3
+[gas]
+)" + gasExtra;
+}
+
+struct BedRun {
+  double meanHeight = 0, pressureDrop = 0, massChange = 0;
+};
+
+BedRun runBed(const std::string& gasExtra, double seconds) {
+  Compiled c = compileScene(parseScene(smallBed(gasExtra), "bed.toml"));
+  Workspace work;
+  prepareWorkspace(c.model, c.state, work, 1);
+  BedRun r;
+  long long samples = 0;
+  while (c.state.time < seconds) {
+    step(c.model, c.state, work);
+    if (c.state.time < 0) continue;
+    const GasStats st = gasStats(c.model, c.state, work);
+    r.pressureDrop += st.bedPressureDrop;
+    r.massChange = std::max(r.massChange, std::fabs(st.relativeMassChange));
+    double z = 0;
+    for (const Vec3& x : c.state.position) z += x.z / c.state.nParticles;
+    r.meanHeight += z;
+    ++samples;
+  }
+  r.meanHeight /= samples;
+  r.pressureDrop /= samples;
+  return r;
+}
+}  // namespace
+
+TEST(MovingWalls, LabFrameGasWithABedConservesMass) {
+  // the particles stay in the box frame and exchange with the lab-frame gas at lab positions and
+  // velocities (coupling/drag.cpp); one period
+  const BedRun lab = runBed("frame = \"lab\"\ncells = [4, 1, 17]\n", 0.018);
+  std::printf("lab frame: mean particle height %.4f mm, gas mass change %.2e\n", 1e3 * lab.meanHeight, lab.massChange);
+  EXPECT_LT(lab.massChange, 1e-11);
+  EXPECT_GT(lab.meanHeight, 0.5e-3);
+  EXPECT_LT(lab.meanHeight, 3e-3);
+}
+
+TEST(MovingWallsLong, LabFrameBedBetweenBoxFrameGrids) {
+  // over the first 3 periods the bed's mean height depends on the gas cell height at the plate
+  // (box frame, seed 3: 1.78 / 1.70 / 1.61 mm for 0.5 / 0.42 / 0.33 mm cells); the lab frame on
+  // 0.40 mm cells must fall inside the range of the box frame on 0.5 and 0.33 mm cells
+  const BedRun coarse = runBed("cells = [4, 1, 10]\n", 0.055);
+  const BedRun fine = runBed("cells = [4, 1, 15]\n", 0.055);
+  const BedRun lab = runBed("frame = \"lab\"\ncells = [4, 1, 17]\n", 0.055);
+  std::printf("mean particle height: box 0.5 mm cells %.4f mm, box 0.33 mm cells %.4f mm, lab 0.40 mm cells %.4f mm\n",
+              1e3 * coarse.meanHeight, 1e3 * fine.meanHeight, 1e3 * lab.meanHeight);
+  EXPECT_LT(lab.massChange, 1e-11);
+  EXPECT_GT(lab.meanHeight, fine.meanHeight);
+  EXPECT_LT(lab.meanHeight, coarse.meanHeight);
 }
