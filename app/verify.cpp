@@ -81,7 +81,7 @@ void registerVerifyCommand(CLI::App& root, int& exitCode) {
       const auto results = sim::runVerifyCase(n, lab);
       if (results.empty()) {
         if (lab && n == "P3")
-          std::fprintf(stderr, "vibrobed verify: P3 needs lab-frame particles, which are not implemented (--frame box)\n");
+          std::fprintf(stderr, "vibrobed verify: P3 has no lab-frame version (its box does not vibrate; --frame box)\n");
         else
           std::fprintf(stderr, "vibrobed verify: unknown case '%s' (G1 G2 G3 G4 P1 P2 P3 P4 all)\n", n.c_str());
         exitCode = 2;

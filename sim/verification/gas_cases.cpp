@@ -663,7 +663,7 @@ CaseResult verifyClosures() {
 }
 
 std::vector<std::string> verifyCaseNames(bool lab) {
-  if (lab) return {"G1", "G2", "G3", "G4", "P1", "P2", "P4"};  // P3 needs lab-frame particles
+  if (lab) return {"G1", "G2", "G3", "G4", "P1", "P2", "P4"};  // P3: a fixed bed, no lab-frame version
   return {"G1", "G2", "G3", "G4", "P1", "P2", "P3", "P4"};
 }
 

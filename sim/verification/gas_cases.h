@@ -59,7 +59,7 @@ CaseResult verifyHeldSuspension(const std::string& name, double diameter, double
 CaseResult verifyClosures();                          // P4
 
 // every case by name at the thesis sizes ("all" runs them in this order)
-// (lab: the lab-frame set, without P3, which needs lab-frame particles)
+// (lab: the lab-frame set, without P3, whose box does not vibrate)
 std::vector<std::string> verifyCaseNames(bool lab = false);
 std::vector<CaseResult> runVerifyCase(const std::string& name, bool lab = false);
 
