@@ -59,6 +59,8 @@ void compileGas(SceneReader& reader, Model& model) {
   gas.temperature = reader.number("gas.temperature", 293.15, Range::positive(1e4, "K"));
   gas.timeStep = reader.number("gas.time_step", 2.5e-5, Range::positive(1e-2, "s"));
   gas.massDefectTolerance = reader.number("gas.tolerance", 1e-9, Range{0, 1e-3, true, false, ""});
+  // eq. 2.38 in cells a lab-frame plate has nearly emptied (eps < 1e-3)
+  gas.nearlyEmptyTolerance = reader.number("gas.tolerance_nearly_empty", 1e-6, Range{0, 1e-3, true, false, ""});
   gas.maxPressureIterations = reader.integer("gas.max_iterations", 50, Range::closed(1, 1000));
   gas.minVoidFraction = reader.number("gas.min_void_fraction", 0.05, Range::closed(1e-3, 0.5));
   gas.closure = reader.choice("gas.closure", "ergun-wen-yu", {"ergun-wen-yu", "beetstra"}) == "beetstra"

@@ -56,6 +56,9 @@ TEST(MovingWalls, LabGridSpansThePlateStroke) {
   EXPECT_NEAR(p.top, 9.15e-3, 1e-15);
   EXPECT_NEAR(p.vBottom, 9e-4 * 2 * M_PI * 55, 1e-12);
   EXPECT_EQ(p.vTop, 0);
+  // eq. 2.38 in nearly empty cells: the thesis's 1e-6 unless given
+  EXPECT_DOUBLE_EQ(rigid.gas.nearlyEmptyTolerance, 1e-6);
+  EXPECT_DOUBLE_EQ(labColumn("tolerance_nearly_empty = 1e-9\n").gas.nearlyEmptyTolerance, 1e-9);
 }
 
 TEST(MovingWalls, WallFractionOfACutLayer) {
