@@ -55,6 +55,17 @@ void applyControls(const Controls& c, Model& model, State& state) {
   check(std::isfinite(c.gasPressure) && c.gasPressure >= 0 && c.gasPressure <= 1e8, "gas.pressure", "[0, 1e8] Pa",
         "gas pressure out of range");
 
+  if (model.gas.enabled && model.gas.labFrame()) {
+    // lab frame (§2.3): the grid was laid over the plate stroke of the scene's amplitude, and a
+    // plate may move at most half a cell per gas step (compileGas)
+    check(c.amplitude == now.amplitude, "vibration.amplitude", formatNumber(now.amplitude) + " m (the scene's) in the lab frame",
+          "the lab-frame gas grid spans the plate stroke 2A of the scene; a new amplitude needs a new scene");
+    const double stroke = c.amplitude * 2 * M_PI * c.frequency * model.gas.timeStep;
+    check(stroke < 0.5 * model.gas.cellSize[2], "vibration.frequency",
+          "< " + formatNumber(0.5 * model.gas.cellSize[2] / (2 * M_PI * c.amplitude * model.gas.timeStep)) + " Hz",
+          "a lab-frame plate may move at most half a cell height per gas step");
+  }
+
   Model next = model;
   Vibration& v = next.vibration;
   if (c.frequency != now.frequency && c.frequency > 0 && now.frequency > 0 && state.time > v.startTime) {

@@ -8,8 +8,11 @@
 
 namespace vibrobed::sim {
 
-// a layer whose open fraction is at most this is a wall cell (removed from the update, §2.3.4)
-constexpr double kMinOpenFraction = 1e-9;
+// a layer whose open fraction is at most this is a wall cell (removed from the update, §2.3.4).
+// Not 0: a sliver of 1e-9 left by a plate that moved 0.4 cells in the step has a mass defect that
+// round-off keeps above eq. 2.38 (measured in the stress case); the 1e-6 of a cell volume it
+// neglects is handed on with the sliver's mass, which stays conserved
+constexpr double kMinOpenFraction = 1e-6;
 // eq. 2.38: the tolerance is relaxed in cells with a porosity below this
 constexpr double kNearlyEmptyVoidFraction = 1e-3;
 

@@ -131,5 +131,35 @@ TEST(ControlsTest, GasPressureSwitchesVacuumAndAir) {
   EXPECT_EQ(c.model.particleStepsPerGasStep, 1);
 }
 
+TEST(ControlsTest, LabFrameKeepsTheAmplitudeAndThePlateStroke) {
+  // the lab-frame grid spans the stroke of the scene's amplitude (thesis §2.3, docs/scenes.md)
+  Compiled c = test::compileInline(R"toml(
+[[species]]
+name = "none"
+radius = 100e-6
+count = 0
+[box]
+size = [2e-3, 1e-3, 4e-3]
+[vibration]
+frequency = 50
+amplitude = 0.2e-3
+[gas]
+frame = "lab"
+moving_walls = "bottom"
+boundary.top = "pressure"
+cells = [4, 1, 10]
+)toml");
+  Controls next = currentControls(c.model);
+  next.amplitude = 0.3e-3;
+  EXPECT_THROW(applyControls(next, c.model, c.state), SceneError);
+  EXPECT_DOUBLE_EQ(c.model.vibration.amplitude, 0.2e-3);
+  next = currentControls(c.model);
+  next.frequency = 2e4 / 2;  // 10 kHz: 0.31 mm per gas step, more than half of a 0.42 mm cell
+  EXPECT_THROW(applyControls(next, c.model, c.state), SceneError);
+  next.frequency = 80;
+  applyControls(next, c.model, c.state);
+  EXPECT_DOUBLE_EQ(c.model.vibration.frequency, 80);
+}
+
 }  // namespace
 }  // namespace vibrobed::sim
