@@ -282,7 +282,7 @@ CaseResult verifyPiston(const std::string& name, double frequency, double amplit
 CaseResult verifyPlateNearCellTop(double periods) {
   // a rigid box whose bottom plate turns 1e-3 cell heights under a cell top, amplitude 10 cells:
   // DZ = 0.4 mm, A = 4 mm, gap 19.001 cells, grid bottom 0.999 cells under the lowest plate position;
-  // 250 Hz with DT = 2.5e-5 s (the plate moves up to 4 % of a cell per step)
+  // 250 Hz with DT = 2.5e-5 s (the plate moves up to 0.39 cells per step; compileGas allows 0.5)
   const double h = 0.4e-3, A = 10 * h, delta = (1 - 1e-3) * h, L = 20 * h - delta;
   auto c = makeCase("pressure = 101325\nviscosity = 1.8e-5\ncells = [4, 1, 40]\ntime_step = 2.5e-5\n" + frameToml(true, "both") +
                         "grid_bottom = " + fmt("%.17g", -delta) + "\n",
