@@ -394,6 +394,12 @@ Compiled compileScene(const Scene& scene) {
                             : std::max(0.2 * rMaxAll, 50.0 * m.vibration.amplitude * m.vibration.omega() * m.particleTimeStep);
   if (m.intruder.enabled && m.intruder.moveSkin == 0) m.intruder.moveSkin = 2 * m.neighborSkin;
   addIntruderParticle(r, m, st);
+  // lab-frame gas (§2.3) with particles: the rigid box only. The particles stay in the box frame
+  // (coupling/drag.cpp); with one plate fixed in the lab the box frame is no rigid frame and the
+  // plates would have to move relative to each other in the contact law, which is not implemented
+  if (m.gas.enabled && m.gas.labFrame() && st.nParticles > 0 && !(m.gas.bottomMoves && m.gas.topMoves))
+    throw r.error("gas.moving_walls", "\"both\" for scenes with particles (a piston: gas only, species count 0)",
+                  "particles between plates that move relative to each other are not implemented");
   // the run starts settling at t = -settle_time; the vibration starts at vibration.start_time >= 0
   m.vibration.startTime = vibStart;
   st.time = -m.settleTime;
