@@ -32,7 +32,9 @@ struct GasModel {
   // grid: cell-centred p, eps, rho; face-centred velocities (fig. 2.3). 2-D gas when ny == 1.
   std::array<int, 3> cells{1, 1, 1};       // nx, ny, nz [-]
   std::array<double, 3> cellSize{1, 1, 1};  // DX, DY, DZ [m] = box size / cells
-  bool twoDimensional() const { return cells[1] == 1; }
+  bool planarWhenOneCellDeep = true;       // the 2-D path (no y terms) when ny == 1; false only to
+                                           // measure what that skip saves (`vibrobed bench skipping`)
+  bool twoDimensional() const { return planarWhenOneCellDeep && cells[1] == 1; }
   int nCells() const { return cells[0] * cells[1] * cells[2]; }
   double cellVolume() const { return cellSize[0] * cellSize[1] * cellSize[2]; }
 

@@ -117,6 +117,10 @@ CaseResult runVibratedColumn(CaseResult r, GasCase& c, double inflow, double per
   r.pass = uz.fraction() >= 0.98 && dpdz.fraction() >= 0.98;
   r.measured = fmt("%.2f%%", 100 * uz.fraction()) + " u_z, " + fmt("%.2f%%", 100 * dpdz.fraction()) + " dp/dz within 2%";
   r.target = ">=98% each";
+  r.figures["uz_max_rel_error"] = uz.maxError;
+  r.figures["dpdz_max_rel_error"] = dpdz.maxError;
+  r.figures["uz_fraction_within_2pc"] = uz.fraction();
+  r.figures["dpdz_fraction_within_2pc"] = dpdz.fraction();
   r.details.push_back("u_z samples " + std::to_string(uz.samples) + ", max rel error " + fmt("%.3e", uz.maxError));
   r.details.push_back("dp/dz samples " + std::to_string(dpdz.samples) + ", max rel error " + fmt("%.3e", dpdz.maxError));
   const double rho0 = c.state.gas.density[g.cell(ic, 0, kc)];
@@ -127,20 +131,23 @@ CaseResult runVibratedColumn(CaseResult r, GasCase& c, double inflow, double per
   return r;
 }
 
-std::string columnToml(double pressure, double viscosity, double timeStep) {
+std::string columnToml(double pressure, double viscosity, double timeStep, int cells = 25) {
+  const std::string n = std::to_string(cells);
   return "pressure = " + fmt("%.17g", pressure) + "\nviscosity = " + fmt("%.17g", viscosity) +
-         "\ntemperature = 293.15\nmolar_mass = 28.8e-3\ncells = [25, 1, 25]\ntime_step = " + fmt("%.17g", timeStep) + "\n";
+         "\ntemperature = 293.15\nmolar_mass = 28.8e-3\ncells = [" + n + ", 1, " + n + "]\ntime_step = " +
+         fmt("%.17g", timeStep) + "\n";
 }
 
 }  // namespace
 
 CaseResult verifyClosedColumn(const std::string& name, double pressureAtm, double viscosity, double timeStep,
-                              double periods) {
-  auto c = makeCase(columnToml(pressureAtm * kAtm, viscosity, timeStep), kColumn, kAmplitude, kFrequency, {0, 0, -9.81});
+                              double periods, int cells) {
+  auto c = makeCase(columnToml(pressureAtm * kAtm, viscosity, timeStep, cells), kColumn, kAmplitude, kFrequency, {0, 0, -9.81});
   CaseResult r;
   r.name = name;
   r.details.push_back(fmt("p = %g atm", pressureAtm) + fmt(", mu = %g Pa s", viscosity) + fmt(", DT = %g s", timeStep) +
-                      fmt(", %g periods", periods));
+                      fmt(", %g periods", periods) +
+                      (cells == 25 ? "" : ", " + std::to_string(cells) + " x 1 x " + std::to_string(cells) + " cells"));
   return runVibratedColumn(r, *c, 0.0, periods);
 }
 
@@ -207,8 +214,10 @@ CaseResult verifyMassConservation(double seconds) {
   return r;
 }
 
-CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells) {
-  constexpr double d = 1e-3, h = 8e-3, U = 1.0, mu = 1.8e-5;
+CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells,
+                           double timeStep, int cellsZ) {
+  constexpr double d = 1e-3, width = 8e-3, U = 1.0, mu = 1.8e-5;
+  const double h = 0.2 / cellsZ;  // DZ [m]
   const double epsBed = 1 - M_PI / 6;  // simple cubic lattice
   CaseResult r;
   r.name = "P1";
@@ -224,9 +233,10 @@ CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int m
           for (int a = 0; a < 8 * columns; ++a) addParticle(s, {(a + 0.5) * d, (b + 0.5) * d, z0 + (k + 0.5) * d}, 0.5 * d, 0);
     };
     auto c = makeCase("pressure = 101325\ntemperature = 300\nviscosity = 1.8e-5\ncells = [" + std::to_string(columns) +
-                          ", 1, 25]\ntime_step = 2.5e-5\nboundary.bottom = \"inflow\"\nboundary.bottom_velocity = 1.0\n"
+                          ", 1, " + std::to_string(cellsZ) + "]\ntime_step = " + fmt("%.17g", timeStep) +
+                          "\nboundary.bottom = \"inflow\"\nboundary.bottom_velocity = 1.0\n"
                           "boundary.top = \"pressure\"\nboundary.top_pressure = 101325\n",
-                      {columns * h, 4e-3, 0.2}, 0, 0, {0, 0, 0}, lattice);
+                      {columns * width, 4e-3, 0.2}, 0, 0, {0, 0, 0}, lattice);
     const GasGrid g(c->model.gas);
     GasState& s = c->state.gas;
     for (int k = 0; k <= g.n[2]; ++k)
@@ -285,6 +295,8 @@ CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int m
   }
   r.pass = checked > 0 && worst <= 3e-3;
   r.measured = fmt("%.3f%%", 100 * worst);
+  r.figures["max_rel_error"] = worst;
+  r.figures["faces_checked"] = checked;
   return r;
 }
 

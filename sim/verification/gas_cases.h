@@ -1,6 +1,7 @@
 // Verification cases of VALIDATION.md §2-3 (thesis appendix B, §2.4.1-2.4.2): G1-G4 empty
 // columns, P1 packed bed, P2 terminal velocity, P4 closures. Shared by tests and `vibrobed verify`.
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
@@ -13,18 +14,21 @@ struct CaseResult {
   std::vector<std::string> details;  // indented lines under the verdict
   std::string csvHeader;             // first CSV line
   std::vector<std::string> csvRows;  // time series / table rows
+  std::map<std::string, double> figures;  // the case's error measures by name (for `vibrobed bench gas`)
 };
 
-// G1: closed vibrated empty column (25 x 1 x 25 cells, A = 0.9 mm, f = 55 Hz).
+// G1: closed vibrated empty column (cells x 1 x cells, thesis 25, A = 0.9 mm, f = 55 Hz).
 CaseResult verifyClosedColumn(const std::string& name, double pressureAtm, double viscosity, double timeStep,
-                              double periods);
+                              double periods, int cells = 25);
 CaseResult verifyOpenColumn(double periods);          // G2: pressure top and bottom, g = 0
 CaseResult verifyFluidizedColumn(double periods);     // G3: inflow 0.20 m/s bottom, pressure top
 CaseResult verifyMassConservation(double seconds);    // G4
 // P1: packed simple-cubic bed, d = 1 mm, 1 m/s; `columns` of the 8 cell columns (8 = thesis size),
 // the lattice raised by shift x 8 mm. Checked: faces whose two cells, and `guardCells` more on
-// each side, lie fully inside the bed (0 = the thesis criterion).
-CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells);
+// each side, lie fully inside the bed (0 = the thesis criterion). The column is 0.2 m tall in
+// cellsZ cells (thesis 25: 8 mm); DT = timeStep.
+CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells,
+                           double timeStep = 2.5e-5, int cellsZ = 25);
 // P2: single sphere settling in still air (position held, velocity integrated).
 CaseResult verifyTerminalVelocity(const std::string& name, double density, double diameter, double seconds);
 // P3: a bed of glass spheres d = 1 mm in a 15 x 5 mm box (5 x 1 x cellsZ cells) fluidized by

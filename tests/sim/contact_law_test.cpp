@@ -4,110 +4,32 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
-#include "support/fixture.h"
+#include "sim/scene/compile_scene.h"
+#include "sim/verification/head_on.h"
 
 using namespace vibrobed;
-using sim::Vec3;
 
 namespace {
 
-const double kR = 55e-6;  // glass, r = 55 um
+using sim::Impact;
 
-
-std::string pairScene(double stepsPerContact, const char* integrator, double et, double mu, bool walls) {
-  char buf[1024];
-  std::snprintf(buf, sizeof buf, R"(
-[box]
-size = [2e-3, 2e-3, 2e-3]
-%s
-[[species]]
-name = "glass"
-density = 2525
-radius = 55e-6
-count = 0
-[contact]
-normal_stiffness = 20
-restitution_normal = 0.97
-restitution_tangential = %g
-friction = %g
-[physics]
-gravity = 0
-[time]
-steps_per_contact = %g
-integrator = "%s"
-[neighbor]
-skin = %g
-)", walls ? "walls = [\"z-\"]" : "walls = []", et, mu, stepsPerContact, integrator, 11e-6);
-  return buf;
-}
-
-struct Impact {
-  double en;            // measured normal restitution
-  double tangentRatio;  // contact-point tangential velocity after / before
-  double contactTime;   // steps in contact x dt [s]
-  double dt;
-  double normalImpulse, tangentialImpulse;  // on particle a [N s]
-  double meff;
-};
-
-// contact-point velocity of a relative to b (b = wall when `wall`)
-Vec3 contactVelocity(const sim::State& s, int a, int b, const Vec3& n, bool wall) {
-  if (wall) return s.velocity[a] + sim::cross(s.radius[a] * s.angularVelocity[a], n);
-  return s.velocity[a] - s.velocity[b] + sim::cross(s.radius[a] * s.angularVelocity[a] + s.radius[b] * s.angularVelocity[b], n);
-}
-
+// the C1/C2 set-up of sim/verification/head_on.h
 Impact impact(double kn, const char* integrator, double vn, double vt, double et, double mu, bool wall, double gapFraction = 0.2) {
-  sim::Compiled c = test::compileInline(pairScene(kn, integrator, et, mu, wall));
-  const double gap = gapFraction * kR;  // sets where inside a step the contact begins
-  int a, b = -1;
-  const Vec3 n = wall ? Vec3{0, 0, -1} : Vec3{1, 0, 0};  // from a to b
-  if (wall) {
-    a = test::addParticle(c, {1e-3, 1e-3, kR + gap}, {vt, 0, -vn}, kR);
-  } else {
-    // the tangential motion comes from spin (contact-point velocity R (w_a + w_b) x n = vt y), so the
-    // centres do not drift sideways and the normal stays along x
-    a = test::addParticle(c, {1e-3 - kR - gap / 2, 1e-3, 1e-3}, {vn / 2, 0, 0}, kR);
-    b = test::addParticle(c, {1e-3 + kR + gap / 2, 1e-3, 1e-3}, {-vn / 2, 0, 0}, kR);
-    c.state.angularVelocity[a] = c.state.angularVelocity[b] = {0, 0, vt / (2 * kR)};
-  }
-  sim::Workspace work;
-  sim::prepareWorkspace(c.model, c.state, work, 1);
-  const Vec3 before = contactVelocity(c.state, a, b, n, wall);
-  const Vec3 p0 = (1.0 / c.state.invMass[a]) * c.state.velocity[a];
-  const Vec3 w0 = c.state.angularVelocity[a];
-  int inContact = 0;
-  bool touched = false;
-  const int idA = c.state.id[a], idB = wall ? -1 : c.state.id[b];
-  for (int k = 0; k < 100000; ++k) {
-    sim::step(c.model, c.state, work);
-    a = test::indexOf(c.state, idA);  // memory order changes on re-sorts
-    if (!wall) b = test::indexOf(c.state, idB);
-    const double overlap = wall ? kR - c.state.position[a].z
-                                : 2 * kR - sim::norm(c.state.position[b] - c.state.position[a]);
-    if (overlap > 0) ++inContact, touched = true;
-    else if (touched) break;
-  }
-  // after the contact, measure in the final contact frame (friction tilts the pair a little)
-  const Vec3 nAfter = wall ? n : (1.0 / sim::norm(c.state.position[b] - c.state.position[a])) * (c.state.position[b] - c.state.position[a]);
-  const Vec3 after = contactVelocity(c.state, a, b, nAfter, wall);
-  const Vec3 dp = (1.0 / c.state.invMass[a]) * c.state.velocity[a] - p0;
-  Impact r;
-  r.en = -sim::dot(after, nAfter) / sim::dot(before, n);
-  const Vec3 tb = before - sim::dot(before, n) * n, ta = after - sim::dot(after, nAfter) * nAfter;
-  r.tangentRatio = sim::norm(tb) > 0 ? sim::dot(ta, tb) / sim::dot(tb, tb) : 0;
-  r.dt = c.model.particleTimeStep;
-  r.contactTime = inContact * r.dt;
-  r.normalImpulse = std::fabs(sim::dot(dp, n));
-  // the tangential impulse from the spin change, I |dw| / R: the torque R n x F sees the
-  // instantaneous contact frame, so a slight tilt of the normal during sliding does not enter
-  r.tangentialImpulse = sim::norm(c.state.angularVelocity[a] - w0) / (c.state.invInertia[a] * kR);
-  const double m = 1.0 / c.state.invMass[a];
-  r.meff = wall ? m : m / 2;
-  return r;
+  sim::ImpactSetup s;
+  s.stepsPerContact = kn;
+  s.verlet = std::string(integrator) == "verlet";
+  s.normalVelocity = vn;
+  s.tangentialVelocity = vt;
+  s.restitutionTangential = et;
+  s.friction = mu;
+  s.wall = wall;
+  s.gapFraction = gapFraction;
+  return sim::runImpact(s);
 }
 
-double analyticContactTime(double meff) { return std::sqrt((M_PI * M_PI + std::pow(std::log(0.97), 2)) / (20.0 / meff)); }
+double analyticContactTime(double meff) { return sim::impactContactTime(meff); }
 
 }  // namespace
 

@@ -1,6 +1,7 @@
-// Tests sim/analysis/piv.cpp on synthetic image pairs made here (VALIDATION.md §5, V1 and V2):
+// Tests sim/analysis/piv.cpp on synthetic image pairs (sim/analysis/synthetic_piv.h) (VALIDATION.md §5, V1 and V2):
 // Gaussian particle images of 2-3 px and 8 px, a dense two-tone bead mode, known displacements.
 #include "sim/analysis/piv.h"
+#include "sim/analysis/synthetic_piv.h"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -18,150 +19,19 @@
 namespace vibrobed::sim {
 namespace {
 
-using Displacement = std::function<void(double x, double y, double* u, double* v)>;
-
-enum class Seeding { Small, Large, Beads };  // 2-3 px particles, 8 px particles, dense beads
-
-const char* seedingName(Seeding s) {
-  return s == Seeding::Small ? "2-3 px" : s == Seeding::Large ? "8 px" : "beads";
-}
-
-struct Pair {
-  GreyImage a, b;
-};
-
-// pixel-integrated Gaussian particle image, e^-2 diameter d: accumulate into img
-void addParticle(std::vector<float>& img, int w, int h, double x0, double y0, double d, double peak) {
-  const double s = d / 4, k = 1 / (std::sqrt(2.0) * s);
-  const double norm = 1 / std::pow(std::erf(0.5 * k), 2);
-  const int r = int(std::ceil(3 * s)) + 1;
-  const int cx = int(std::lround(x0)), cy = int(std::lround(y0));
-  double ex[64], ey[64];
-  for (int t = -r; t <= r; ++t) {
-    ex[t + r] = 0.5 * (std::erf((cx + t + 0.5 - x0) * k) - std::erf((cx + t - 0.5 - x0) * k));
-    ey[t + r] = 0.5 * (std::erf((cy + t + 0.5 - y0) * k) - std::erf((cy + t - 0.5 - y0) * k));
-  }
-  for (int ty = -r; ty <= r; ++ty) {
-    const int y = cy + ty;
-    if (y < 0 || y >= h) continue;
-    for (int tx = -r; tx <= r; ++tx) {
-      const int x = cx + tx;
-      if (x < 0 || x >= w) continue;
-      img[size_t(y) * w + x] += float(peak * norm * ex[tx + r] * ey[ty + r]);
-    }
-  }
-}
-
-// a bead of diameter d, shaded like a lit glass sphere, by 4 x 4 supersampling
-void addBead(std::vector<float>& img, int w, int h, double x0, double y0, double d, double grey) {
-  const double R = d / 2;
-  for (int y = int(std::floor(y0 - R)); y <= int(std::ceil(y0 + R)); ++y) {
-    if (y < 0 || y >= h) continue;
-    for (int x = int(std::floor(x0 - R)); x <= int(std::ceil(x0 + R)); ++x) {
-      if (x < 0 || x >= w) continue;
-      double sum = 0;
-      for (int sy = 0; sy < 4; ++sy)
-        for (int sx = 0; sx < 4; ++sx) {
-          const double px = x - 0.375 + 0.25 * sx - x0, py = y - 0.375 + 0.25 * sy - y0;
-          const double q = (px * px + py * py) / (R * R);
-          if (q < 1) sum += grey * (0.55 + 0.45 * std::sqrt(1 - q)) - 20;
-        }
-      img[size_t(y) * w + x] += float(sum / 16);
-    }
-  }
-}
-
-GreyImage quantise(const std::vector<float>& img, int w, int h, double background, double noise,
-                   std::mt19937& rng) {
-  std::normal_distribution<double> gauss(0, 1);
-  GreyImage out(w, h);
-  for (size_t k = 0; k < img.size(); ++k) {
-    const double v = background + img[k] + (noise > 0 ? noise * gauss(rng) : 0);
-    out.pixels[k] = uint8_t(std::clamp(std::lround(v), 0L, 255L));
-  }
-  return out;
-}
-
-// image A has each tracer at p - u(p)/2, image B at p + u(p)/2
-Pair makePair(Seeding seeding, int w, int h, const Displacement& u, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uni(0, 1);
-  std::vector<float> ia(size_t(w) * h, 0.f), ib(size_t(w) * h, 0.f);
-  const int margin = 16;
-  if (seeding == Seeding::Beads) {
-    const double spacing = 8.4, d = 8.0, rowStep = spacing * std::sqrt(3.0) / 2;
-    for (int row = 0; row * rowStep < h + 2 * margin; ++row)
-      for (int col = 0; col * spacing < w + 2 * margin; ++col) {
-        const double px = -margin + col * spacing + (row % 2) * spacing / 2 + 0.4 * (uni(rng) - 0.5);
-        const double py = -margin + row * rowStep + 0.4 * (uni(rng) - 0.5);
-        const double grey = uni(rng) < 0.25 ? 70 : 200 + 20 * uni(rng);
-        double du, dv;
-        u(px, py, &du, &dv);
-        addBead(ia, w, h, px - du / 2, py - dv / 2, d, grey);
-        addBead(ib, w, h, px + du / 2, py + dv / 2, d, grey);
-      }
-    return {quantise(ia, w, h, 20, 1.5, rng), quantise(ib, w, h, 20, 1.5, rng)};
-  }
-  const double ppp = seeding == Seeding::Small ? 0.07 : 0.02;
-  const int count = int(ppp * (w + 2 * margin) * (h + 2 * margin));
-  for (int p = 0; p < count; ++p) {
-    const double px = -margin + uni(rng) * (w + 2 * margin), py = -margin + uni(rng) * (h + 2 * margin);
-    const double d = seeding == Seeding::Small ? 2 + uni(rng) : 8;
-    const double peak = seeding == Seeding::Small ? 100 + 80 * uni(rng) : 40 + 40 * uni(rng);
-    double du, dv;
-    u(px, py, &du, &dv);
-    addParticle(ia, w, h, px - du / 2, py - dv / 2, d, peak);
-    addParticle(ib, w, h, px + du / 2, py + dv / 2, d, peak);
-  }
-  return {quantise(ia, w, h, 10, 1.0, rng), quantise(ib, w, h, 10, 1.0, rng)};
-}
-
-struct ErrorStats {
-  int vectors = 0, outliers = 0;
-  double rms = 0, biasX = 0, biasY = 0;  // over inliers (error <= 0.5 px)
-  double outlierFraction() const { return vectors ? double(outliers) / vectors : 0; }
-};
-
-void accumulate(const PivField& f, const Displacement& u, ErrorStats& s, double& sq) {
-  for (size_t k = 0; k < f.size(); ++k) {
-    double tu, tv;
-    u(f.x[k], f.y[k], &tu, &tv);
-    const double ex = f.dx[k] - tu, ey = f.dy[k] - tv;
-    ++s.vectors;
-    if (std::hypot(ex, ey) > 0.5) {
-      ++s.outliers;
-      continue;
-    }
-    sq += ex * ex + ey * ey;
-    s.biasX += ex;
-    s.biasY += ey;
-  }
-}
-
-void finish(ErrorStats& s, double sq) {
-  const int inliers = s.vectors - s.outliers;
-  if (inliers == 0) return;
-  s.rms = std::sqrt(sq / inliers);
-  s.biasX /= inliers;
-  s.biasY /= inliers;
-}
-
-Displacement uniform(double dx, double dy) {
-  return [dx, dy](double, double, double* u, double* v) { *u = dx, *v = dy; };
-}
 
 // V1: uniform shifts drawn in [0, 8]^2, one per image pair
-ErrorStats uniformShiftErrors(Seeding seeding, const PivOptions& o, int pairs, int size) {
+PivErrorStats uniformShiftErrors(Seeding seeding, const PivOptions& o, int pairs, int size) {
   std::mt19937 rng(1234 + int(seeding) * 17 + o.windowSize);
   std::uniform_real_distribution<double> shift(0, 8);
-  ErrorStats s;
+  PivErrorStats s;
   double sq = 0;
   for (int p = 0; p < pairs; ++p) {
-    const Displacement u = uniform(shift(rng), shift(rng));
-    const Pair pair = makePair(seeding, size, size, u, 100 + p);
-    accumulate(computePiv(pair.a, pair.b, o), u, s, sq);
+    const Displacement u = uniformDisplacement(shift(rng), shift(rng));
+    const SyntheticPair pair = makeSyntheticPair(seeding, size, size, u, 100 + p);
+    accumulatePivErrors(computePiv(pair.a, pair.b, o), u, s, sq);
   }
-  finish(s, sq);
+  finishPivErrors(s, sq);
   return s;
 }
 
@@ -201,7 +71,7 @@ TEST(Piv, V1UniformSubpixelShifts) {
   for (const V1Case& c : cases) {
     for (WindowShift method : {WindowShift::Integer, WindowShift::Deform}) {
       const PivOptions o = options(c.window, c.window / 2, 2, method);
-      const ErrorStats s = uniformShiftErrors(c.seeding, o, 8, c.window == 32 ? 256 : 384);
+      const PivErrorStats s = uniformShiftErrors(c.seeding, o, 8, c.window == 32 ? 256 : 384);
       std::printf("[V1] %-6s N=%3d %-8s: rms %.4f px (target %.3f), bias (%+.4f, %+.4f), "
                   "outliers %d/%d\n",
                   seedingName(c.seeding), c.window, shiftName(method), s.rms, c.target, s.biasX,
@@ -214,7 +84,7 @@ TEST(Piv, V1UniformSubpixelShifts) {
 }
 
 TEST(PivLong, V1SmallParticlesAt32MeetTheTarget) {
-  const ErrorStats s = uniformShiftErrors(Seeding::Small, options(32, 16, 2, WindowShift::Integer), 8, 256);
+  const PivErrorStats s = uniformShiftErrors(Seeding::Small, options(32, 16, 2, WindowShift::Integer), 8, 256);
   std::printf("[V1] small  N= 32 integer : rms %.4f px (VALIDATION.md target 0.025)\n", s.rms);
   EXPECT_LE(s.rms, 0.025);
 }
@@ -223,18 +93,18 @@ TEST(PivLong, V1SmallParticlesAt32MeetTheTarget) {
 TEST(Piv, V1OverlapCorrectionRemovesBias) {
   PivOptions o = options(32, 16, 1);
   o.medianThreshold = 0;
-  const Displacement u = uniform(6.3, 5.7);
-  ErrorStats with, without;
+  const Displacement u = uniformDisplacement(6.3, 5.7);
+  PivErrorStats with, without;
   double sqWith = 0, sqWithout = 0;
   for (int p = 0; p < 4; ++p) {
-    const Pair pair = makePair(Seeding::Large, 256, 256, u, 300 + p);
-    accumulate(computePiv(pair.a, pair.b, o), u, with, sqWith);
+    const SyntheticPair pair = makeSyntheticPair(Seeding::Large, 256, 256, u, 300 + p);
+    accumulatePivErrors(computePiv(pair.a, pair.b, o), u, with, sqWith);
     o.overlapCorrection = false;
-    accumulate(computePiv(pair.a, pair.b, o), u, without, sqWithout);
+    accumulatePivErrors(computePiv(pair.a, pair.b, o), u, without, sqWithout);
     o.overlapCorrection = true;
   }
-  finish(with, sqWith);
-  finish(without, sqWithout);
+  finishPivErrors(with, sqWith);
+  finishPivErrors(without, sqWithout);
   std::printf("[V1] 8 px, N=32, single pass, shift (6.3, 5.7): bias (%+.3f, %+.3f) rms %.3f with "
               "overlap correction, (%+.3f, %+.3f) rms %.3f without\n",
               with.biasX, with.biasY, with.rms, without.biasX, without.biasY, without.rms);
@@ -250,14 +120,14 @@ TEST(Piv, PeakLockingBelowTwoHundredthsOfAPixel) {
   const int steps = 10;
   for (int t = 0; t < steps; ++t) {
     const double frac = double(t) / steps;
-    const Displacement u = uniform(2 + frac, 3 + frac);
-    ErrorStats s;
+    const Displacement u = uniformDisplacement(2 + frac, 3 + frac);
+    PivErrorStats s;
     double sq = 0;
     for (int p = 0; p < 2; ++p) {
-      const Pair pair = makePair(Seeding::Small, 256, 256, u, 500 + 7 * t + p);
-      accumulate(computePiv(pair.a, pair.b, o), u, s, sq);
+      const SyntheticPair pair = makeSyntheticPair(Seeding::Small, 256, 256, u, 500 + 7 * t + p);
+      accumulatePivErrors(computePiv(pair.a, pair.b, o), u, s, sq);
     }
-    finish(s, sq);
+    finishPivErrors(s, sq);
     const double bias = 0.5 * (s.biasX + s.biasY);
     worst = std::max(worst, std::abs(bias));
     sinAmp += 2.0 / steps * bias * std::sin(2 * M_PI * frac);
@@ -295,16 +165,16 @@ TEST(Piv, V2ShearAndVortex) {
   for (const Case& c : cases)
     for (WindowShift method : {WindowShift::Integer, WindowShift::Deform}) {
       const PivOptions o = options(32, 8, 2, method);
-      ErrorStats s;
+      PivErrorStats s;
       double sq = 0;
       int flagged = 0;
       for (int p = 0; p < 3; ++p) {
-        const Pair pair = makePair(c.seeding, size, size, c.u, 700 + p);
+        const SyntheticPair pair = makeSyntheticPair(c.seeding, size, size, c.u, 700 + p);
         const PivField f = computePiv(pair.a, pair.b, o);
-        accumulate(f, c.u, s, sq);
+        accumulatePivErrors(f, c.u, s, sq);
         for (uint8_t v : f.valid) flagged += !v;
       }
-      finish(s, sq);
+      finishPivErrors(s, sq);
       std::printf("[V2] %-6s %-6s N=32 %-8s: rms %.4f px (target %.2f), outliers %d/%d, "
                   "median-flagged %d\n",
                   c.name, seedingName(c.seeding), shiftName(method), s.rms, c.limit, s.outliers,
@@ -320,7 +190,7 @@ TEST(Piv, MedianTestFlagsPlantedOutliersButNotSmoothShearBorders) {
     *u = 0.04 * (y - 128.0);
     *v = 0.01 * (y - 128.0);
   };
-  const Pair pair = makePair(Seeding::Small, 256, 256, shear, 900);
+  const SyntheticPair pair = makeSyntheticPair(Seeding::Small, 256, 256, shear, 900);
   const PivField clean = computePiv(pair.a, pair.b, options(32, 8, 2));
   int flaggedClean = 0, flaggedBorder = 0;
   for (int j = 0; j < clean.ny; ++j)
@@ -381,7 +251,7 @@ TEST(Piv, TimeAverageSkipsInvalidVectors) {
 }
 
 TEST(Piv, GridPositionsAndBadInput) {
-  const Pair pair = makePair(Seeding::Small, 96, 64, uniform(1, 0), 42);
+  const SyntheticPair pair = makeSyntheticPair(Seeding::Small, 96, 64, uniformDisplacement(1, 0), 42);
   const PivField f = computePiv(pair.a, pair.b, options(32, 16, 1));
   ASSERT_EQ(f.nx, 5);
   ASSERT_EQ(f.ny, 3);
@@ -397,7 +267,7 @@ TEST(Piv, GridPositionsAndBadInput) {
 }
 
 TEST(Piv, DeterministicAcrossThreadCounts) {
-  const Pair pair = makePair(Seeding::Small, 256, 192, uniform(2.3, -1.7), 77);
+  const SyntheticPair pair = makeSyntheticPair(Seeding::Small, 256, 192, uniformDisplacement(2.3, -1.7), 77);
   omp_set_num_threads(1);
   const PivField one = computePiv(pair.a, pair.b, PivOptions{});
   omp_set_num_threads(2);
@@ -415,7 +285,7 @@ double threadSeconds() {
 
 // best of 3: windows per second of wall time, and (1 thread) per second of this thread's CPU
 // time, which other processes on a shared machine do not disturb
-void windowsPerSecond(const Pair& pair, int window, int threads, double* wall, double* cpu) {
+void windowsPerSecond(const SyntheticPair& pair, int window, int threads, double* wall, double* cpu) {
   PivOptions o = options(window, window / 4, 1);
   o.medianThreshold = 0;
   omp_set_num_threads(threads);
@@ -434,7 +304,7 @@ void windowsPerSecond(const Pair& pair, int window, int threads, double* wall, d
 }
 
 TEST(Piv, SpeedWindowsPerSecond) {
-  const Pair pair = makePair(Seeding::Small, 768, 768, uniform(3.2, 1.4), 11);
+  const SyntheticPair pair = makeSyntheticPair(Seeding::Small, 768, 768, uniformDisplacement(3.2, 1.4), 11);
   const int threads = std::min(2, omp_get_num_procs());
   for (int window : {32, 64}) {
     double wall1, cpu1, wall2, cpu2;
