@@ -271,13 +271,15 @@ void benchSkipping(const BenchOptions& o) {
   std::vector<std::string> sets;
   if (z == BenchSize::Tiny) sets = {"species[0].count=150", "species[1].count=450"};
   const double settle = pick(z, 0.002, 0.01, 0.02);
+  // every variant starts from this one settled S1-small state; each changes only the Model, so
+  // the two sides of a comparison step the same bed and differ only by the skipped work
   const sim::Compiled gas = settledScene("bronze-glass-small", sets, settle, 1);
-  std::vector<std::string> vacuumSets = sets;
-  vacuumSets.push_back("gas.enabled=false");
-  const sim::Compiled vacuum = settledScene("bronze-glass-small", vacuumSets, settle, 1);
-  std::vector<std::string> frictionless = vacuumSets;
-  frictionless.push_back("contact.friction=0");
-  const sim::Compiled smooth = settledScene("bronze-glass-small", frictionless, settle, 1);
+  auto noGas = [](sim::Model& m) { m.gas.enabled = false; };
+  auto frictionless = [](sim::Model& m) {
+    for (sim::PairParameters& p : m.pairs) p.friction = 0;
+    for (sim::PairParameters& p : m.wallPairs) p.friction = 0;
+    m.tangentialHistory = false;  // what compileScene decides when every mu is 0
+  };
   const int per = gas.model.particleStepsPerGasStep;
   const long long chunk = (long long)pick(z, 5, 40, 200) * per;
   const int rounds = pick(z, 2, 3, 6);
@@ -295,11 +297,16 @@ void benchSkipping(const BenchOptions& o) {
     StageTime stage;
   };
   std::vector<Comparison> list;
-  list.push_back({"vacuum/gas", "whole step", makeVariant("vacuum", vacuum, o.threads), makeVariant("gas", gas, o.threads), whole});
-  list.push_back({"mu0/friction", "DEM stages", makeVariant("mu = 0", smooth, o.threads),
-                  makeVariant("mu = 0.1", vacuum, o.threads), dem});
-  list.push_back({"mu0-skip/mu0-history", "DEM stages", makeVariant("mu = 0, no history", smooth, o.threads),
-                  makeVariant("mu = 0, history kept", smooth, o.threads, [](sim::Model& m) { m.tangentialHistory = true; }), dem});
+  list.push_back({"vacuum/gas", "whole step", makeVariant("gas stages skipped", gas, o.threads, noGas),
+                  makeVariant("gas", gas, o.threads), whole});
+  list.push_back({"mu0/friction", "DEM stages",
+                  makeVariant("mu = 0", gas, o.threads, [&](sim::Model& m) { noGas(m), frictionless(m); }),
+                  makeVariant("mu = 0.1", gas, o.threads, noGas), dem});
+  list.push_back({"mu0-skip/mu0-history", "DEM stages",
+                  makeVariant("mu = 0, no history", gas, o.threads, [&](sim::Model& m) { noGas(m), frictionless(m); }),
+                  makeVariant("mu = 0, history kept", gas, o.threads,
+                              [&](sim::Model& m) { noGas(m), frictionless(m), m.tangentialHistory = true; }),
+                  dem});
   list.push_back({"2D-gas/3D-gas", "gas + void fraction + drag", makeVariant("2-D gas", gas, o.threads),
                   makeVariant("3-D gas path", gas, o.threads, [](sim::Model& m) { m.gas.planarWhenOneCellDeep = false; }),
                   dragAndGas});
