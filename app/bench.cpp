@@ -27,6 +27,7 @@ struct DemOptions {
   int steps = 20000;
   int particles = 20000;
   double settleTime = 0.5;
+  double width = 0.145;  // box width [m]
   std::vector<int> threads{1, 2};
   std::string csv;
 };
@@ -34,11 +35,11 @@ struct DemOptions {
 int runDemBench(const DemOptions& o) {
   std::printf("%-9s %7s %9s %7s %9s %14s\n", "phase", "threads", "particles", "steps", "seconds", "particle-steps/s");
   std::vector<std::string> rows;
-  const double width = 0.145;  // the chapter-3 box whatever the count
-  for (const DemTiming& t : timeChapter3Bed(o.particles, width, o.settleTime, o.steps, o.threads, {"static", "vibrated"})) {
+  for (const DemTiming& t : timeChapter3Bed(o.particles, o.width, o.settleTime, o.steps, o.threads, {"static", "vibrated"})) {
     const sim::Profile& p = t.profile;
-    std::fprintf(stderr, "  profile [s]: neighbor %.3f (%lld builds), body %.3f, contacts %.3f, walls %.3f, integrate %.3f, check %.3f\n",
-                 p.neighborList, p.rebuilds, p.bodyForces, p.contacts, p.walls, p.integrate, p.check);
+    std::fprintf(stderr, "  profile [s]: neighbor %.3f (%lld builds), body %.3f, contacts %.3f, walls %.3f, integrate %.3f, "
+                 "check %.3f; CPU %.3f s (%.4g particle-steps per CPU s)\n", p.neighborList, p.rebuilds, p.bodyForces,
+                 p.contacts, p.walls, p.integrate, p.check, t.cpuSeconds, double(t.steps) * t.particles / t.cpuSeconds);
     std::printf("%-9s %7d %9d %7d %9.3f %14.4g\n", t.phase.c_str(), t.threads, t.particles, t.steps, t.seconds, t.rate);
     std::ostringstream row;
     row << t.phase << "," << t.threads << "," << t.particles << "," << t.steps << "," << t.seconds << "," << t.rate;
@@ -181,6 +182,8 @@ void registerBenchCommand(CLI::App& root, int& exitCode) {
   dem->add_option("--steps", d->steps, "Timed steps per phase")->check(CLI::Range(1, 100000000));
   dem->add_option("--particles", d->particles, "Particles")->check(CLI::Range(100, 10000000));
   dem->add_option("--settle-time", d->settleTime, "Settling before timing [s]");
+  dem->add_option("--width", d->width, "Box width [m] (0.145 = chapter 3; widen with the count to keep the bed height)")
+      ->check(CLI::Range(0.01, 100.0));
   dem->add_option("--threads", d->threads, "Thread counts to time")->delimiter(',');
   dem->add_option("--csv", d->csv, "Write phase,threads,particles,steps,seconds,particle_steps_per_s");
   dem->callback([d, &exitCode]() { exitCode = runDemBench(*d); });

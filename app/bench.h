@@ -54,6 +54,8 @@ struct DemTiming {
   std::string phase;  // "static" | "vibrated"
   int threads = 0, particles = 0, steps = 0;
   double seconds = 0, rate = 0;  // wall [s], particle-steps/s
+  double cpuSeconds = 0;         // CPU time of the process (all threads) [s]: on a loaded machine
+                                 // the 1-thread rate per CPU second does not depend on the load
   double contactsPerParticle = 0;  // neighbor entries per particle at the end [-]
   sim::Profile profile;
 };

@@ -111,7 +111,9 @@ std::vector<DemTiming> timeChapter3Bed(int particles, double width, double settl
       t.threads = n;
       t.particles = st.nParticles;
       t.steps = steps;
+      const double cpu0 = cpuSeconds();
       t.seconds = timeSteps(m, st, w, steps);
+      t.cpuSeconds = cpuSeconds() - cpu0;
       t.rate = double(steps) * st.nParticles / t.seconds;
       t.contactsPerParticle = neighborsPerParticle(st, w);
       t.profile = w.profile;
@@ -178,8 +180,9 @@ void benchThroughput(const BenchOptions& o) {
 
   // 4. cost against N: the chapter-3 bed widened with N (same bed height), static after settling
   BenchTable scaling{"throughput_scaling", {"particles", "threads", "particle_steps", "seconds", "particle_steps_per_s",
-                                            "neighbors_per_particle", "neighbor_s", "contacts_s", "walls_s",
-                                            "integrate_s", "relative_to_10k"}, {}};
+                                            "cpu_s", "particle_steps_per_cpu_s", "neighbors_per_particle", "neighbor_s",
+                                            "contacts_s", "walls_s", "integrate_s", "relative_to_10k",
+                                            "cpu_relative_to_10k"}, {}};
   const std::vector<int> counts = z == BenchSize::Tiny ? std::vector<int>{1000, 2000}
                                   : z == BenchSize::Quick ? std::vector<int>{5000, 10000, 20000}
                                                           : std::vector<int>{5000, 10000, 20000, 40000, 80000};
@@ -193,18 +196,24 @@ void benchThroughput(const BenchOptions& o) {
                                           {scalingThreads[ti]}, {"static"})[0];
       runs.push_back(t);
     }
-    double reference = runs.front().rate;
+    // the reference: 10k particles (the smallest count when 10k is not in the set)
+    const DemTiming* reference = &runs.front();
     for (const DemTiming& t : runs)
-      if (t.particles == 10000 || (counts.front() > 10000 && &t == &runs.front())) reference = t.rate;
-    std::vector<double> x, y;
+      if (t.particles == 10000) reference = &t;
+    auto perCpu = [](const DemTiming& t) { return double(t.steps) * t.particles / t.cpuSeconds; };
+    std::vector<double> x, y, yc;
     for (const DemTiming& t : runs) {
       const sim::Profile& p = t.profile;
-      scaling.add({double(t.particles), double(t.threads), double(t.steps), t.seconds, t.rate, t.contactsPerParticle,
-                   p.neighborList, p.contacts, p.walls, p.integrate, t.rate / reference});
+      scaling.add({double(t.particles), double(t.threads), double(t.steps), t.seconds, t.rate, t.cpuSeconds, perCpu(t),
+                   t.contactsPerParticle, p.neighborList, p.contacts, p.walls, p.integrate, t.rate / reference->rate,
+                   perCpu(t) / perCpu(*reference)});
       x.push_back(t.particles);
       y.push_back(t.rate);
+      yc.push_back(perCpu(t));
     }
-    scalePanel.series.push_back(series(std::to_string(scalingThreads[ti]) + " thread(s)", x, y, int(ti)));
+    const std::string name = std::to_string(scalingThreads[ti]) + " thread" + (scalingThreads[ti] > 1 ? "s" : "");
+    scalePanel.series.push_back(series(name + ", per wall s", x, y, int(2 * ti)));
+    scalePanel.series.push_back(series(name + ", per CPU s", x, yc, int(2 * ti + 1)));
   }
   writeTable(o, scaling);
 

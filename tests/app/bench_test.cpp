@@ -119,8 +119,9 @@ TEST(Bench, TinySuiteWritesTablesAndPlots) {
   expectTable(dir, "throughput_frames", {"case", "particles", "width", "height", "frames", "seconds", "frames_per_s",
                                          "cpu_ms_per_frame"}, true);
   expectTable(dir, "throughput_scaling", {"particles", "threads", "particle_steps", "seconds", "particle_steps_per_s",
-                                          "neighbors_per_particle", "neighbor_s", "contacts_s", "walls_s", "integrate_s",
-                                          "relative_to_10k"}, false);
+                                          "cpu_s", "particle_steps_per_cpu_s", "neighbors_per_particle", "neighbor_s",
+                                          "contacts_s", "walls_s", "integrate_s", "relative_to_10k",
+                                          "cpu_relative_to_10k"}, false);
   expectTable(dir, "skipping", {"comparison", "particles", "particle_steps", "fast_particle_steps_per_s",
                                 "slow_particle_steps_per_s", "speedup", "fast_stage_s", "slow_stage_s", "stage_speedup"}, true);
   for (const char* plot : {"accuracy", "stiffness", "gas", "piv", "throughput", "skipping"}) expectPlot(dir, plot);
