@@ -86,7 +86,6 @@ void benchStiffness(const BenchOptions& o) {
       o.size, {"species[0].count=60", "species[1].count=180", "packing.settle_time=0.005"},
       {"species[0].count=150", "species[1].count=450", "packing.settle_time=0.01"}, {});
   const double T = o.stiffnessTime > 0 ? o.stiffnessTime : pick(o.size, 0.004, 0.02, 0.6);
-  const double interval = pick(o.size, 0.001, 0.002, 0.01);
   BenchTable t{"stiffness", {"k_n", "dt_s", "particles", "particle_steps", "wall_s", "particle_steps_per_s",
                              "cost_relative_to_kn20", "final_h_rel_mm", "mean_h_rel_last_third_mm",
                              "rms_diff_vs_kn20_mm", "max_abs_diff_vs_kn20_mm"}, {}};
@@ -98,17 +97,22 @@ void benchStiffness(const BenchOptions& o) {
     sim::Compiled c = loadAndCompile("bronze-glass-small", s);
     sim::Workspace w;
     sim::prepareWorkspace(c.model, c.state, w, o.threads);
+    // h_rel averaged over each vibration cycle (sampled every gas step), so the curve is free of
+    // the in-cycle breathing; the short CI sizes average over an eighth of their run instead
+    const double window = o.size == BenchSize::Full ? 1.0 / c.model.vibration.frequency : T / 8;
     Doubles h;
+    double sum = 0, end = window;
+    int samples = 0;
     const double t0 = secondsSince(0);
-    double next = 0;
-    while (true) {
-      if (c.state.time >= next - 1e-12) {
-        h.push_back(1e3 * sim::computeBedStats(c.model, c.state).hRel);
-        if (curves.empty()) times.push_back(next);
-        next += interval;
-      }
-      if (c.state.time >= T - 1e-12) break;
+    while (c.state.time < T - 1e-12) {
       sim::step(c.model, c.state, w);
+      if (c.state.time < 0) continue;
+      sum += sim::computeBedStats(c.model, c.state).hRel, ++samples;
+      if (c.state.time >= end - 1e-12) {
+        h.push_back(1e3 * sum / samples);
+        if (curves.empty()) times.push_back(end - 0.5 * window);
+        sum = 0, samples = 0, end += window;
+      }
     }
     const double wall = secondsSince(t0);
     std::fprintf(stderr, "stiffness: k_n = %g N/m, dt = %.3g s, %lld particle steps, %.1f s\n", kn, c.model.particleTimeStep,
@@ -134,7 +138,7 @@ void benchStiffness(const BenchOptions& o) {
   for (const Doubles& c : curves) n = std::min(n, c.size());
   for (size_t k = 0; k < n; ++k) curve.add({times[k], curves[0][k], curves[1][k], curves[2][k]});
   writeTable(o, curve);
-  render::PlotPanel panel{"S1-small: h_rel(t) for three k_n", "t [s]", "h_rel [mm]", false, false, {}};
+  render::PlotPanel panel{"S1-small: cycle-averaged h_rel(t), three k_n", "t [s]", "h_rel [mm]", false, false, {}};
   for (size_t k = 0; k < stiffness.size(); ++k) {
     render::PlotSeries s = series("k_n = " + std::to_string(int(stiffness[k])) + " N/m", times, curves[k], int(k));
     s.markers = false;
