@@ -1,9 +1,8 @@
 // OSMesa frame timing for the benchmarks (app/bench_frames.h).
 #include "app/bench_frames.h"
 
-#include <sys/resource.h>
-
 #include <chrono>
+#include <ctime>
 
 #include "render/draw_list.h"
 #include "render/gl_context.h"
@@ -27,9 +26,9 @@ void FrameRecorder::draw(const sim::Model& model, const sim::State& state) {
 }
 
 double cpuSeconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
 FrameTiming timeFrames(const sim::Model& model, const sim::State& state, int width, int height, int frames) {

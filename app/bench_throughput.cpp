@@ -237,6 +237,7 @@ struct Variant {
   sim::State state;
   sim::Workspace work;
   double seconds = 0;      // wall time of the timed chunks
+  double cpu = 0;          // CPU time of the process in them (load-independent on one thread)
   double frameSeconds = 0;  // of which rendering
   long long steps = 0;
   double frameInterval = 0;  // > 0: a frame every this much simulated time
@@ -258,7 +259,7 @@ std::unique_ptr<Variant> makeVariant(const std::string& name, const sim::Compile
 }
 
 void runChunk(Variant& v, long long particleSteps) {
-  const double t0 = secondsSince(0);
+  const double t0 = secondsSince(0), cpu0 = cpuSeconds();
   const long long target = v.work.profile.steps + particleSteps;
   while (v.work.profile.steps < target) {
     sim::step(v.model, v.state, v.work);
@@ -270,6 +271,7 @@ void runChunk(Variant& v, long long particleSteps) {
     }
   }
   v.seconds += secondsSince(t0);
+  v.cpu += cpuSeconds() - cpu0;
   v.steps += particleSteps;
 }
 
@@ -337,19 +339,28 @@ void benchSkipping(const BenchOptions& o) {
     }
 
   BenchTable t{"skipping", {"comparison", "particles", "particle_steps", "fast_particle_steps_per_s",
-                            "slow_particle_steps_per_s", "speedup", "fast_stage_s", "slow_stage_s", "stage_speedup"}, {}};
-  render::PlotPanel bars{"Measured speed-ups (same run, interleaved)", "comparison", "speed-up (whole step)", false, false, {}};
-  render::PlotPanel stageBars{"Speed-up of the skipped stages", "comparison", "speed-up (stage)", false, false, {}};
+                            "slow_particle_steps_per_s", "speedup", "fast_cpu_s", "slow_cpu_s", "cpu_speedup",
+                            "fast_stage_s", "slow_stage_s", "stage_speedup"}, {}};
+  render::PlotPanel bars{"Speed-ups, CPU time (same run, interleaved)", "comparison", "speed-up (whole step)", false, false, {}};
+  render::PlotPanel stageBars{"Speed-up of the stages concerned (wall)", "comparison", "speed-up (stage)", false, false, {}};
   int index = 0;
   for (const Comparison& c : list) {
     const double n = c.fast->state.nParticles;
     const double fastRate = c.fast->steps * n / c.fast->seconds, slowRate = c.slow->steps * n / c.slow->seconds;
     const double fs = c.stage(*c.fast), ss = c.stage(*c.slow);
-    t.add(c.name, {n, double(c.fast->steps), fastRate, slowRate, fastRate / slowRate, fs, ss, ss / fs});
-    std::printf("  %-22s %s vs %s: %.3f x (stage: %s, %.3f x)%s\n", c.name.c_str(), c.fast->name.c_str(),
-                c.slow->name.c_str(), fastRate / slowRate, c.stageName.c_str(), ss / fs,
+    const double cpuRatio = c.slow->cpu / c.fast->cpu;
+    t.add(c.name, {n, double(c.fast->steps), fastRate, slowRate, fastRate / slowRate, c.fast->cpu, c.slow->cpu, cpuRatio,
+                   fs, ss, ss / fs});
+    std::printf("  %-22s %s vs %s: %.3f x wall, %.3f x CPU (stage: %s, %.3f x)%s\n", c.name.c_str(), c.fast->name.c_str(),
+                c.slow->name.c_str(), fastRate / slowRate, cpuRatio, c.stageName.c_str(), ss / fs,
                 c.slow->frameInterval > 0 ? " [frames: 1280x720 OSMesa, 100 per simulated second]" : "");
-    for (auto [panel, value] : {std::pair{&bars, fastRate / slowRate}, std::pair{&stageBars, ss / fs}}) {
+    for (const Variant* v : {c.fast.get(), c.slow.get()}) {
+      const sim::Profile& p = v->work.profile;
+      std::printf("      %-22s %.3f s: neighbor %.3f, body %.3f, contacts %.3f, walls %.3f, integrate %.3f, drag %.3f, "
+                  "void fraction %.3f, gas %.3f, check %.3f, frames %.3f\n", v->name.c_str(), v->seconds, p.neighborList,
+                  p.bodyForces, p.contacts, p.walls, p.integrate, p.drag, p.voidFraction, p.gas, p.check, v->frameSeconds);
+    }
+    for (auto [panel, value] : {std::pair{&bars, cpuRatio}, std::pair{&stageBars, ss / fs}}) {
       render::PlotSeries b = series(c.name, {double(index + 1)}, {value}, index);
       b.bars = true;
       b.line = b.markers = false;

@@ -123,7 +123,8 @@ TEST(Bench, TinySuiteWritesTablesAndPlots) {
                                           "contacts_s", "walls_s", "integrate_s", "relative_to_10k",
                                           "cpu_relative_to_10k"}, false);
   expectTable(dir, "skipping", {"comparison", "particles", "particle_steps", "fast_particle_steps_per_s",
-                                "slow_particle_steps_per_s", "speedup", "fast_stage_s", "slow_stage_s", "stage_speedup"}, true);
+                                "slow_particle_steps_per_s", "speedup", "fast_cpu_s", "slow_cpu_s", "cpu_speedup",
+                                "fast_stage_s", "slow_stage_s", "stage_speedup"}, true);
   for (const char* plot : {"accuracy", "stiffness", "gas", "piv", "throughput", "skipping"}) expectPlot(dir, plot);
 
   // velocity Verlet converges: the worst onset at K_N = 50 beats K_N = 5 (C1 asks 1e-4 at 50)
