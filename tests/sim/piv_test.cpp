@@ -19,19 +19,28 @@
 namespace vibrobed::sim {
 namespace {
 
+// short local names for the shared generator and error statistics (sim/analysis/synthetic_piv.h)
+using Pair = SyntheticPair;
+using ErrorStats = PivErrorStats;
+Pair makePair(Seeding seeding, int w, int h, const Displacement& u, unsigned seed) {
+  return makeSyntheticPair(seeding, w, h, u, seed);
+}
+void accumulate(const PivField& f, const Displacement& u, ErrorStats& s, double& sq) { accumulatePivErrors(f, u, s, sq); }
+void finish(ErrorStats& s, double sq) { finishPivErrors(s, sq); }
+Displacement uniform(double dx, double dy) { return uniformDisplacement(dx, dy); }
 
 // V1: uniform shifts drawn in [0, 8]^2, one per image pair
-PivErrorStats uniformShiftErrors(Seeding seeding, const PivOptions& o, int pairs, int size) {
+ErrorStats uniformShiftErrors(Seeding seeding, const PivOptions& o, int pairs, int size) {
   std::mt19937 rng(1234 + int(seeding) * 17 + o.windowSize);
   std::uniform_real_distribution<double> shift(0, 8);
-  PivErrorStats s;
+  ErrorStats s;
   double sq = 0;
   for (int p = 0; p < pairs; ++p) {
-    const Displacement u = uniformDisplacement(shift(rng), shift(rng));
-    const SyntheticPair pair = makeSyntheticPair(seeding, size, size, u, 100 + p);
-    accumulatePivErrors(computePiv(pair.a, pair.b, o), u, s, sq);
+    const Displacement u = uniform(shift(rng), shift(rng));
+    const Pair pair = makePair(seeding, size, size, u, 100 + p);
+    accumulate(computePiv(pair.a, pair.b, o), u, s, sq);
   }
-  finishPivErrors(s, sq);
+  finish(s, sq);
   return s;
 }
 
@@ -71,7 +80,7 @@ TEST(Piv, V1UniformSubpixelShifts) {
   for (const V1Case& c : cases) {
     for (WindowShift method : {WindowShift::Integer, WindowShift::Deform}) {
       const PivOptions o = options(c.window, c.window / 2, 2, method);
-      const PivErrorStats s = uniformShiftErrors(c.seeding, o, 8, c.window == 32 ? 256 : 384);
+      const ErrorStats s = uniformShiftErrors(c.seeding, o, 8, c.window == 32 ? 256 : 384);
       std::printf("[V1] %-6s N=%3d %-8s: rms %.4f px (target %.3f), bias (%+.4f, %+.4f), "
                   "outliers %d/%d\n",
                   seedingName(c.seeding), c.window, shiftName(method), s.rms, c.target, s.biasX,
@@ -84,7 +93,7 @@ TEST(Piv, V1UniformSubpixelShifts) {
 }
 
 TEST(PivLong, V1SmallParticlesAt32MeetTheTarget) {
-  const PivErrorStats s = uniformShiftErrors(Seeding::Small, options(32, 16, 2, WindowShift::Integer), 8, 256);
+  const ErrorStats s = uniformShiftErrors(Seeding::Small, options(32, 16, 2, WindowShift::Integer), 8, 256);
   std::printf("[V1] small  N= 32 integer : rms %.4f px (VALIDATION.md target 0.025)\n", s.rms);
   EXPECT_LE(s.rms, 0.025);
 }
@@ -93,18 +102,18 @@ TEST(PivLong, V1SmallParticlesAt32MeetTheTarget) {
 TEST(Piv, V1OverlapCorrectionRemovesBias) {
   PivOptions o = options(32, 16, 1);
   o.medianThreshold = 0;
-  const Displacement u = uniformDisplacement(6.3, 5.7);
-  PivErrorStats with, without;
+  const Displacement u = uniform(6.3, 5.7);
+  ErrorStats with, without;
   double sqWith = 0, sqWithout = 0;
   for (int p = 0; p < 4; ++p) {
-    const SyntheticPair pair = makeSyntheticPair(Seeding::Large, 256, 256, u, 300 + p);
-    accumulatePivErrors(computePiv(pair.a, pair.b, o), u, with, sqWith);
+    const Pair pair = makePair(Seeding::Large, 256, 256, u, 300 + p);
+    accumulate(computePiv(pair.a, pair.b, o), u, with, sqWith);
     o.overlapCorrection = false;
-    accumulatePivErrors(computePiv(pair.a, pair.b, o), u, without, sqWithout);
+    accumulate(computePiv(pair.a, pair.b, o), u, without, sqWithout);
     o.overlapCorrection = true;
   }
-  finishPivErrors(with, sqWith);
-  finishPivErrors(without, sqWithout);
+  finish(with, sqWith);
+  finish(without, sqWithout);
   std::printf("[V1] 8 px, N=32, single pass, shift (6.3, 5.7): bias (%+.3f, %+.3f) rms %.3f with "
               "overlap correction, (%+.3f, %+.3f) rms %.3f without\n",
               with.biasX, with.biasY, with.rms, without.biasX, without.biasY, without.rms);
@@ -120,14 +129,14 @@ TEST(Piv, PeakLockingBelowTwoHundredthsOfAPixel) {
   const int steps = 10;
   for (int t = 0; t < steps; ++t) {
     const double frac = double(t) / steps;
-    const Displacement u = uniformDisplacement(2 + frac, 3 + frac);
-    PivErrorStats s;
+    const Displacement u = uniform(2 + frac, 3 + frac);
+    ErrorStats s;
     double sq = 0;
     for (int p = 0; p < 2; ++p) {
-      const SyntheticPair pair = makeSyntheticPair(Seeding::Small, 256, 256, u, 500 + 7 * t + p);
-      accumulatePivErrors(computePiv(pair.a, pair.b, o), u, s, sq);
+      const Pair pair = makePair(Seeding::Small, 256, 256, u, 500 + 7 * t + p);
+      accumulate(computePiv(pair.a, pair.b, o), u, s, sq);
     }
-    finishPivErrors(s, sq);
+    finish(s, sq);
     const double bias = 0.5 * (s.biasX + s.biasY);
     worst = std::max(worst, std::abs(bias));
     sinAmp += 2.0 / steps * bias * std::sin(2 * M_PI * frac);
@@ -165,16 +174,16 @@ TEST(Piv, V2ShearAndVortex) {
   for (const Case& c : cases)
     for (WindowShift method : {WindowShift::Integer, WindowShift::Deform}) {
       const PivOptions o = options(32, 8, 2, method);
-      PivErrorStats s;
+      ErrorStats s;
       double sq = 0;
       int flagged = 0;
       for (int p = 0; p < 3; ++p) {
-        const SyntheticPair pair = makeSyntheticPair(c.seeding, size, size, c.u, 700 + p);
+        const Pair pair = makePair(c.seeding, size, size, c.u, 700 + p);
         const PivField f = computePiv(pair.a, pair.b, o);
-        accumulatePivErrors(f, c.u, s, sq);
+        accumulate(f, c.u, s, sq);
         for (uint8_t v : f.valid) flagged += !v;
       }
-      finishPivErrors(s, sq);
+      finish(s, sq);
       std::printf("[V2] %-6s %-6s N=32 %-8s: rms %.4f px (target %.2f), outliers %d/%d, "
                   "median-flagged %d\n",
                   c.name, seedingName(c.seeding), shiftName(method), s.rms, c.limit, s.outliers,
@@ -190,7 +199,7 @@ TEST(Piv, MedianTestFlagsPlantedOutliersButNotSmoothShearBorders) {
     *u = 0.04 * (y - 128.0);
     *v = 0.01 * (y - 128.0);
   };
-  const SyntheticPair pair = makeSyntheticPair(Seeding::Small, 256, 256, shear, 900);
+  const Pair pair = makePair(Seeding::Small, 256, 256, shear, 900);
   const PivField clean = computePiv(pair.a, pair.b, options(32, 8, 2));
   int flaggedClean = 0, flaggedBorder = 0;
   for (int j = 0; j < clean.ny; ++j)
@@ -251,7 +260,7 @@ TEST(Piv, TimeAverageSkipsInvalidVectors) {
 }
 
 TEST(Piv, GridPositionsAndBadInput) {
-  const SyntheticPair pair = makeSyntheticPair(Seeding::Small, 96, 64, uniformDisplacement(1, 0), 42);
+  const Pair pair = makePair(Seeding::Small, 96, 64, uniform(1, 0), 42);
   const PivField f = computePiv(pair.a, pair.b, options(32, 16, 1));
   ASSERT_EQ(f.nx, 5);
   ASSERT_EQ(f.ny, 3);
@@ -267,7 +276,7 @@ TEST(Piv, GridPositionsAndBadInput) {
 }
 
 TEST(Piv, DeterministicAcrossThreadCounts) {
-  const SyntheticPair pair = makeSyntheticPair(Seeding::Small, 256, 192, uniformDisplacement(2.3, -1.7), 77);
+  const Pair pair = makePair(Seeding::Small, 256, 192, uniform(2.3, -1.7), 77);
   omp_set_num_threads(1);
   const PivField one = computePiv(pair.a, pair.b, PivOptions{});
   omp_set_num_threads(2);
@@ -285,7 +294,7 @@ double threadSeconds() {
 
 // best of 3: windows per second of wall time, and (1 thread) per second of this thread's CPU
 // time, which other processes on a shared machine do not disturb
-void windowsPerSecond(const SyntheticPair& pair, int window, int threads, double* wall, double* cpu) {
+void windowsPerSecond(const Pair& pair, int window, int threads, double* wall, double* cpu) {
   PivOptions o = options(window, window / 4, 1);
   o.medianThreshold = 0;
   omp_set_num_threads(threads);
@@ -304,7 +313,7 @@ void windowsPerSecond(const SyntheticPair& pair, int window, int threads, double
 }
 
 TEST(Piv, SpeedWindowsPerSecond) {
-  const SyntheticPair pair = makeSyntheticPair(Seeding::Small, 768, 768, uniformDisplacement(3.2, 1.4), 11);
+  const Pair pair = makePair(Seeding::Small, 768, 768, uniform(3.2, 1.4), 11);
   const int threads = std::min(2, omp_get_num_procs());
   for (int window : {32, 64}) {
     double wall1, cpu1, wall2, cpu2;
