@@ -1,6 +1,7 @@
 // Verification cases of VALIDATION.md §2-3 (thesis appendix B, §2.4.1-2.4.2): G1-G4 empty
 // columns, P1 packed bed, P2 terminal velocity, P4 closures. Shared by tests and `vibrobed verify`.
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
@@ -13,13 +14,14 @@ struct CaseResult {
   std::vector<std::string> details;  // indented lines under the verdict
   std::string csvHeader;             // first CSV line
   std::vector<std::string> csvRows;  // time series / table rows
+  std::map<std::string, double> figures;  // the case's error measures by name (for `vibrobed bench gas`)
 };
 
-// G1: closed vibrated empty column (25 x 1 x 25 cells, A = 0.9 mm, f = 55 Hz).
+// G1: closed vibrated empty column (cells x 1 x cells, thesis 25, A = 0.9 mm, f = 55 Hz).
 // lab = true: the same cases with the grid fixed in the lab and the plates moving through it
 // (thesis §2.3; GasModel::frame), cells of the lab grid cut and changed as the plates move.
 CaseResult verifyClosedColumn(const std::string& name, double pressureAtm, double viscosity, double timeStep,
-                              double periods, bool lab = false);
+                              double periods, bool lab = false, int cells = 25);
 CaseResult verifyOpenColumn(double periods, bool lab = false);        // G2: pressure top and bottom, g = 0
 CaseResult verifyFluidizedColumn(double periods, bool lab = false);   // G3: inflow 0.20 m/s bottom, pressure top
 CaseResult verifyMassConservation(double seconds, bool lab = false);  // G4
@@ -29,10 +31,12 @@ CaseResult verifyMassConservation(double seconds, bool lab = false);  // G4
 CaseResult verifyPiston(const std::string& name, double frequency, double amplitude, int cellsZ, double periods);
 CaseResult verifyPlateNearCellTop(double periods);
 // P1: packed simple-cubic bed, d = 1 mm, 1 m/s; `columns` of the 8 cell columns (8 = thesis size),
-// the lattice raised by shift x 8 mm. Checked: faces whose two cells, and `guardCells` more on
-// each side, lie fully inside the bed (0 = the thesis criterion). Lab frame: the inflow plate at
-// shift x 8 mm inside the lowest cell, the lattice on it (thesis table 2.1).
-CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells, bool lab = false);
+// the lattice raised by shift x DZ. Checked: faces whose two cells, and `guardCells` more on each
+// side, lie fully inside the bed (0 = the thesis criterion). The column is 0.2 m tall in cellsZ
+// cells (thesis 25: DZ = 8 mm); DT = timeStep. Lab frame: the inflow plate at shift x DZ inside the
+// lowest cell, the lattice on it (thesis table 2.1).
+CaseResult verifyPackedBed(int columns, const std::vector<double>& shifts, int maxSteps, int guardCells, bool lab = false,
+                           double timeStep = 2.5e-5, int cellsZ = 25);
 // P2: single sphere settling in still air (position held, velocity integrated).
 CaseResult verifyTerminalVelocity(const std::string& name, double density, double diameter, double seconds,
                                   bool lab = false);
