@@ -231,7 +231,7 @@ void solveGas(const Model& model, State& state, Workspace& work) {
       cellActive[c] = ls.active[k];
       const double open = ls.open[k];
       em[c] = clampedVoidFraction(gas, cellActive[c] ? std::min(s.voidFraction[c] / open, 1.0) : 1.0);
-      eps[c] = cellActive[c] ? open * em[c] : 1.0;  // wall cells: a placeholder, they carry no flux
+      eps[c] = cellActive[c] ? open * em[c] : 1.0;  // wall cells: 1, never read (they carry no flux)
     }
     stencil.active = &ls.active;
     stencil.sideWallVelocity = gas.bottomMoves && gas.topMoves ? 0.5 * (vNew + vOld) : 0.0;

@@ -396,10 +396,10 @@ Compiled compileScene(const Scene& scene) {
   addIntruderParticle(r, m, st);
   // lab-frame gas (§2.3) with particles: the rigid box only. The particles stay in the box frame
   // (coupling/drag.cpp); with one plate fixed in the lab the box frame is no rigid frame and the
-  // plates would have to move relative to each other in the contact law, which is not implemented
+  // plates would have to move relative to each other in the contact law, which vibrobed does not model
   if (m.gas.enabled && m.gas.labFrame() && st.nParticles > 0 && !(m.gas.bottomMoves && m.gas.topMoves))
     throw r.error("gas.moving_walls", "\"both\" for scenes with particles (a piston: gas only, species count 0)",
-                  "particles between plates that move relative to each other are not implemented");
+                  "vibrobed does not model particles between plates that move relative to each other");
   // the run starts settling at t = -settle_time; the vibration starts at vibration.start_time >= 0
   m.vibration.startTime = vibStart;
   st.time = -m.settleTime;
