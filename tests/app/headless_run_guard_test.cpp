@@ -3,6 +3,8 @@
 // stderr and summary.json; an unsafe gas step is refused before stepping (exit code 2).
 #include <gtest/gtest.h>
 
+#include "support/run_binary.h"
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -20,32 +22,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exitCode;
-  std::string output;
-};
+using Result = vibrobed::test::RunResult;
+using vibrobed::test::readFile;
 
-Result runBinary(const std::string& args) {
-  const std::string log = (fs::temp_directory_path() / ("vibrobed_guard_test_" + std::to_string(::getpid()) + ".log")).string();
-  const int status = std::system((std::string(VIBROBED_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WEXITSTATUS(status), ss.str()};
-}
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+Result runBinary(const std::string& args) { return vibrobed::test::runBinary(args, "guard_test"); }
 
 fs::path writeScene(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "vibrobed_guard_test";
-  fs::create_directories(dir);
-  std::ofstream(dir / name) << text;
-  return dir / name;
+  return vibrobed::test::writeScene("vibrobed_guard_test", name, text);
 }
 
 // a NaN or an infinity as printf / iostreams would write it
