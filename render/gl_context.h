@@ -47,6 +47,10 @@ class GlfwWindow {
   GLFWwindow* window_ = nullptr;
 };
 
+// glibc heap settings that keep freed memory mapped (called by both contexts): llvmpipe's per-draw
+// buffers would otherwise be page-faulted in again every frame.
+void keepFreedHeapMapped();
+
 // Reads the bound framebuffer's colour (RGBA8), top row first.
 RgbaImage readFramebuffer(int width, int height);
 

@@ -11,6 +11,7 @@
 namespace vibrobed::render {
 
 GlfwWindow::GlfwWindow(int width, int height, const std::string& title, bool visible) {
+  keepFreedHeapMapped();
   glfwSetErrorCallback(nullptr);
   if (!glfwInit()) {
     const char* description = nullptr;

@@ -10,6 +10,7 @@
 namespace vibrobed::render {
 
 OsmesaContext::OsmesaContext(int width, int height) : width_(width), height_(height) {
+  keepFreedHeapMapped();
   const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
                             OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                             OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
