@@ -1,8 +1,10 @@
-// Label `long` (docs/validation.md): the S5-S7 trends of thesis ch. 3, 5 and 6 at reduced size,
-// every point of a series a child `vibrobed run` at one thread, the points of a series at once.
+// Label `long` (docs/validation.md): the S1-S3 segregation of thesis ch. 4 at full size, S4 and the
+// S5-S7 trends of thesis ch. 3, 5 and 6 at reduced size, every point of a series a child
+// `vibrobed run` at one thread, the points of a series at once.
 // Outputs stay in <build>/tests/long_runs/ (frames included) for docs/validation.md.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -32,6 +34,7 @@ double number(const std::string& json, const std::string& key) {
 
 struct Point {
   std::string label, args;
+  std::string preset = "";  // when set, instead of the series' preset
 };
 
 // runs the points concurrently (nice, one thread each); returns their summary.json texts
@@ -42,7 +45,7 @@ std::vector<std::string> runSeries(const std::string& series, const std::string&
   std::string script = "(";
   for (const Point& p : points) {
     fs::remove_all(root / p.label);
-    script += " nice " + std::string(VIBROBED_BINARY) + " run " + preset + " --quiet --threads 1 --out " +
+    script += " nice " + std::string(VIBROBED_BINARY) + " run " + (p.preset.empty() ? preset : p.preset) + " --quiet --threads 1 --out " +
               (root / p.label).string() + " " + common + " " + p.args + " > " + (root / (p.label + ".log")).string() + " 2>&1 &";
   }
   script += " wait)";
@@ -54,6 +57,77 @@ std::vector<std::string> runSeries(const std::string& series, const std::string&
     EXPECT_NE(out.back().find("\"status\": \"completed\""), std::string::npos) << p.label << ": " << readFile(root / (p.label + ".log"));
   }
   return out;
+}
+
+// mean of column `name` of DIR/stats.csv over rows with t0 <= t <= t1
+double statsMean(const fs::path& dir, const std::string& name, double t0, double t1) {
+  std::ifstream in(dir / "stats.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
+  const size_t col = std::find(header.begin(), header.end(), name) - header.begin();
+  double sum = 0;
+  int n = 0;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::vector<double> v;
+    for (std::string x; std::getline(ls, x, ',');) v.push_back(std::atof(x.c_str()));
+    if (col < v.size() && v[0] >= t0 - 1e-9 && v[0] <= t1 + 1e-9) sum += v[col], ++n;
+  }
+  return n ? sum / n : NAN;
+}
+
+std::string classification(const std::string& json) {
+  std::smatch m;
+  return std::regex_search(json, m, std::regex("\"classification\": \"([a-z]+)\"")) ? m[1].str() : "none";
+}
+
+// S1 (full size, thesis fig. 4.3), S2 (vacuum, fig. 4.7), S3 (porous bottom and top; porous bottom only, §4.6.1):
+// 1.2 s each after the presets' 0.05 s settling
+TEST(ScenePresetsLong, BronzeRisesInAirNotInVacuumNorBetweenTwoPorousWalls) {
+  const std::vector<Point> runs = {{"s1", "", "bronze-glass"},
+                                   {"s2", "", "bronze-glass-vacuum"},
+                                   {"s3_both", "", "bronze-glass-porous"},
+                                   {"s3_bottom", "--set gas.boundary.top='\"wall\"'", "bronze-glass-porous"}};
+  const std::vector<std::string> s = runSeries("segregation", "", "--time 1.2 --frames 4", runs);
+  const fs::path root = fs::current_path() / "long_runs" / "segregation";
+  std::vector<double> h1, hEnd;
+  for (size_t k = 0; k < runs.size(); ++k) {
+    h1.push_back(statsMean(root / runs[k].label, "h_rel", 0.9, 1.1));
+    hEnd.push_back(statsMean(root / runs[k].label, "h_rel", 1.0, 1.2));
+    std::printf("%s %s: h_rel %.3g mm (0.9-1.1 s), %.3g mm (1.0-1.2 s), final %.3g mm, classification %s\n",
+                runs[k].preset.c_str(), runs[k].args.c_str(), 1e3 * h1[k], 1e3 * hEnd[k],
+                1e3 * number(s[k], "final_h_rel"), classification(s[k]).c_str());
+  }
+  // S1: h_rel from 0 to ~3 mm within ~1 s (thesis fig. 4.3)
+  EXPECT_GT(h1[0], 2e-3);
+  EXPECT_LT(h1[0], 4e-3);
+  EXPECT_EQ(classification(s[0]), "top");
+  // S2 and S3 with both walls porous: no segregation
+  EXPECT_LT(std::abs(hEnd[1]), 0.5e-3);
+  EXPECT_EQ(classification(s[1]), "mixed");
+  EXPECT_LT(std::abs(hEnd[2]), 0.5e-3);
+  EXPECT_EQ(classification(s[2]), "mixed");
+  // S3 with the bottom porous only: segregation still occurs
+  EXPECT_GT(hEnd[3], 1e-3);
+  EXPECT_EQ(classification(s[3]), "top");
+}
+
+// S4 (thesis §4.6.2, table 4.2) at the -small size (2,400 particles, a 1.6 mm bed in a 2.64 mm box), 12 s:
+// the sandwich at mu_pp = mu_pw = 0.1 (~10 s in the thesis), bronze at the bottom with mu_pp = 0
+TEST(ScenePresetsLong, SandwichFormsAndBronzeSinksWithoutParticleFriction) {
+  const std::vector<std::string> s = runSeries("sandwich", "sandwich-small", "--time 12 --frames 4",
+                                               {{"reference", ""}, {"mu_pp_0", "--set contact.friction=0"}});
+  const fs::path root = fs::current_path() / "long_runs" / "sandwich";
+  for (const char* label : {"reference", "mu_pp_0"})
+    std::printf("S4-small %s: h_rel %.3g mm (11-12 s)\n", label, 1e3 * statsMean(root / label, "h_rel", 11, 12));
+  for (const std::string& j : s)
+    std::printf("  classification %s, intensity %.3g, glass share above %.3g, below %.3g\n", classification(j).c_str(),
+                number(j, "segregation_intensity"), number(j, "light_share_above"), number(j, "light_share_below"));
+  EXPECT_EQ(classification(s[0]), "middle");
+  EXPECT_EQ(classification(s[1]), "bottom");
 }
 
 // S5 at half width (72.5 mm between the rough walls) and 2,000 beads (1,500 + 500, a bed ~10 d
