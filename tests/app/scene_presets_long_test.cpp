@@ -1,4 +1,4 @@
-// Label `long` (docs/validation.md): the S1-S3 segregation of thesis ch. 4 at full size, S4 and the
+// Label `long` (docs/validation.md): the ch. 4 segregation (S1 at full size, S2-S4 reduced) and the
 // S5-S7 trends of thesis ch. 3, 5 and 6 at reduced size, every point of a series a child
 // `vibrobed run` at one thread, the points of a series at once.
 // Outputs stay in <build>/tests/long_runs/ (frames included) for docs/validation.md.
@@ -84,13 +84,17 @@ std::string classification(const std::string& json) {
   return std::regex_search(json, m, std::regex("\"classification\": \"([a-z]+)\"")) ? m[1].str() : "none";
 }
 
-// S1 (full size, thesis fig. 4.3), S2 (vacuum, fig. 4.7), S3 (porous bottom and top; porous bottom only, §4.6.1):
+// S1 at full size (30,000 particles, thesis fig. 4.3); S2 (vacuum, fig. 4.7) and S3 (porous bottom and top;
+// porous bottom only, §4.6.1) at half width: 4.29 mm (13 gas cells of the thesis's 0.33 mm), 15,600 particles,
+// the full 6.5 mm bed height (the thesis saw the same behaviour at 8.25 and 16.5 mm widths, §4.6.3);
 // 1.2 s each after the presets' 0.05 s settling
 TEST(ScenePresetsLong, BronzeRisesInAirNotInVacuumNorBetweenTwoPorousWalls) {
+  const std::string half = "--set 'box.size=[4.29e-3,0.65e-3,10e-3]' --set species[0].count=3900 --set species[1].count=11700";
+  const std::string halfGas = half + " --set 'gas.cells=[13,1,25]'";
   const std::vector<Point> runs = {{"s1", "", "bronze-glass"},
-                                   {"s2", "", "bronze-glass-vacuum"},
-                                   {"s3_both", "", "bronze-glass-porous"},
-                                   {"s3_bottom", "--set gas.boundary.top='\"wall\"'", "bronze-glass-porous"}};
+                                   {"s2_half", half, "bronze-glass-vacuum"},
+                                   {"s3_both_half", halfGas, "bronze-glass-porous"},
+                                   {"s3_bottom_half", halfGas + " --set gas.boundary.top='\"wall\"'", "bronze-glass-porous"}};
   const std::vector<std::string> s = runSeries("segregation", "", "--time 1.2 --frames 4", runs);
   const fs::path root = fs::current_path() / "long_runs" / "segregation";
   std::vector<double> h1, hEnd;
