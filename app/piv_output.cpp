@@ -11,7 +11,7 @@
 #include "app/run_output.h"
 #include "render/image_io.h"
 #include "sim/analysis/velocity_field.h"
-#include "sim/vibration.h"
+#include "sim/particle_frame.h"
 
 namespace vibrobed::app {
 
@@ -90,7 +90,7 @@ void PivOutput::capture(const sim::Model& model, const sim::State& state) {
   char name[32];
   std::snprintf(name, sizeof name, "image_%05d.png", next_);
   render::writeGreyPng((fs::path(dir_) / "images" / name).string(), image);
-  const double zShift = options_.labFrame ? sim::boxMotionAt(model.vibration, state.time).z : 0.0;
+  const double zShift = options_.labFrame ? sim::particleFrameAt(model, state.time).z : 0.0;
   sim::ParticleSnapshot snapshot = sim::takeSnapshot(state, zShift);
   renderSeconds_ += seconds(start);
   if (next_ > 0) {

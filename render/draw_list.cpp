@@ -1,12 +1,13 @@
 // buildDrawList: particles, walls, gas arrows and field underlay as float arrays in the lab frame
-// (box frame + boxMotionAt(t).z, thesis eq. 2.22), so the plate and glued particles move.
+// (particle frame + its lab offset: z_box(t) of thesis eq. 2.22 unless the bottom plate is fixed),
+// so the plate and glued particles move.
 #include "render/draw_list.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "sim/gas/moving_walls.h"
-#include "sim/vibration.h"
+#include "sim/particle_frame.h"
 
 namespace vibrobed::render {
 
@@ -102,26 +103,42 @@ void addBlock(const Vec3& lo, const Vec3& hi, const std::array<float, 4>& color,
     }
 }
 
-void addWalls(const sim::Model& model, double boxZ, DrawList& out) {
+// the box outline and the bottom plate. Walls that move relative to the bottom plate (lab-frame
+// walls, sim/particle_frame.h) are drawn where they are at time t: in a piston scene the column
+// (side walls and top) is fixed in the lab from the piston's lowest position to the top, and only
+// the bottom plate moves; a lid moving over a fixed bottom is drawn as a second plate
+void addWalls(const sim::Model& model, double t, double boxZ, DrawList& out) {
   const Vec3 L = model.box.size;
-  for (int a = 0; a < 3; ++a)  // the 12 box edges
+  const double A = model.vibration.amplitude;
+  const double shift = model.movingPlanes ? sim::boxMotionAt(model.vibration, t).z - A : 0.0;  // z_box(t) - A
+  const double sides = model.sideWallMotion * shift;  // the side walls' displacement in the particle frame
+  // the column the side walls span: the stroke of a plate that moves relative to them is included
+  const double zLo = sides - (model.sideWallMotion != 0 ? A : 0.0);
+  const double zHi = sides + L.z + (model.topWallMotion != model.sideWallMotion ? A : 0.0);
+  for (int a = 0; a < 3; ++a)  // the 12 edges of the column
     for (int c = 0; c < 4; ++c) {
       Vec3 lo, hi;
       const int b = (a + 1) % 3, d = (a + 2) % 3;
       lo[b] = hi[b] = (c & 1) ? L[b] : 0;
       lo[d] = hi[d] = (c & 2) ? L[d] : 0;
       hi[a] = L[a];
+      if (a == 2) lo.z = zLo, hi.z = zHi;
+      else if (lo.z > 0) lo.z = hi.z = zHi;
+      else lo.z = hi.z = zLo;
       push3(out.lines, lo.x, lo.y, lo.z + boxZ);
       push3(out.lines, hi.x, hi.y, hi.z + boxZ);
       push4(out.lineColors, kEdgeColor);
       push4(out.lineColors, kEdgeColor);
     }
+  const double t0 = kPlateThicknessFraction * L.z;
   for (const sim::Plane& p : model.planes) {
     if (!isBoxFace(p, L)) {
       addPlanePolygon(p, L, boxZ, out);
     } else if (p.normal.z > 0.5) {  // the vibrating bottom plate, drawn as a solid slab
-      const double t = kPlateThicknessFraction * L.z;
-      addBlock({0, 0, boxZ - t}, {L.x, L.y, boxZ}, kPlateColor, out);
+      addBlock({0, 0, boxZ - t0}, {L.x, L.y, boxZ}, kPlateColor, out);
+    } else if (p.normal.z < -0.5 && p.motion != model.sideWallMotion) {  // a lid moving in the column
+      const double top = L.z + p.motion * shift + boxZ;
+      addBlock({0, 0, top}, {L.x, L.y, top + t0}, kPlateColor, out);
     }
   }
 }
@@ -250,7 +267,7 @@ bool isDarkTracer(int id, float darkFraction) {
 DrawList buildDrawList(const sim::Model& model, const sim::State& state, const ViewOptions& view,
                        const GasGrid* gas) {
   DrawList out;
-  const double boxZ = view.boxFrame ? 0.0 : sim::boxMotionAt(model.vibration, state.time).z;
+  const double boxZ = view.boxFrame ? 0.0 : sim::particleFrameAt(model, state.time).z;  // the particle frame in the lab
   out.boxZ = boxZ;
   const Vec3 L = model.box.size;
   out.boundsLo = {0.f, 0.f, float(-kPlateThicknessFraction * L.z)};
@@ -307,7 +324,7 @@ DrawList buildDrawList(const sim::Model& model, const sim::State& state, const V
     out.color.insert(out.color.end(), c.begin(), c.end());
   }
 
-  if (view.walls) addWalls(model, boxZ, out);
+  if (view.walls) addWalls(model, state.time, boxZ, out);
   if (gas && gas->cells() > 0) {
     if (view.field != FieldQuantity::None) addField(*gas, view, boxZ, model.box, out);
     if (view.gasArrows) addArrows(*gas, view, boxZ, out);

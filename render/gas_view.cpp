@@ -4,7 +4,7 @@
 
 #include "sim/gas/flow_solver.h"
 #include "sim/gas/moving_walls.h"
-#include "sim/vibration.h"
+#include "sim/particle_frame.h"
 
 namespace vibrobed::render {
 
@@ -21,7 +21,7 @@ const GasGrid* GasView::update(const sim::Model& model, const sim::State& state)
   grid_.wallFraction = nullptr;
   if (g.labFrame()) {
     // the grid is fixed in the lab: its origin in the box frame of this time
-    const double boxZ = sim::boxMotionAt(model.vibration, state.time).z;
+    const double boxZ = sim::particleFrameAt(model, state.time).z;  // the particle frame (the bottom plate)
     grid_.origin.z = g.gridBottom - boxZ;
     grid_.wallFraction = &state.gas.wallFraction;
     const sim::PlatePositions p = sim::platePositionsAt(model, state.time);

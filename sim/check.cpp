@@ -8,6 +8,7 @@
 
 #include "sim/errors.h"
 #include "sim/gas/flow_solver.h"
+#include "sim/particle_frame.h"
 
 namespace vibrobed::sim {
 
@@ -68,6 +69,8 @@ void checkState(const Model& model, const State& state, const Workspace& work) {
     throw Instability("overlap", where, state.time, o.str());
   }
   const double vMax = work.speedLimit;
+  std::vector<double> offset;  // the planes where they are now (moving planes: sim/particle_frame.h)
+  for (const Plane& p : model.planes) offset.push_back(planeOffsetAt(model, p, state.time));
   for (int i = 0; i < state.nParticles; ++i) {
     const Vec3& x = state.position[i];
     const Vec3& v = state.velocity[i];
@@ -78,9 +81,9 @@ void checkState(const Model& model, const State& state, const Workspace& work) {
       o << "speed " << norm(v) << " m/s exceeds the bound " << vMax << " m/s (energy blow-up)";
       throw Instability("energy", particleWhere(state, i), state.time, o.str());
     }
-    for (const Plane& p : model.planes)
-      if (dot(p.normal, x) - p.offset < -state.radius[i])
-        throw Instability("escape", particleWhere(state, i), state.time, "particle passed through wall " + p.name);
+    for (size_t k = 0; k < model.planes.size(); ++k)
+      if (dot(model.planes[k].normal, x) - offset[k] < -state.radius[i])
+        throw Instability("escape", particleWhere(state, i), state.time, "particle passed through wall " + model.planes[k].name);
   }
 }
 

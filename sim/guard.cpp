@@ -8,6 +8,7 @@
 
 #include "sim/coupling/drag_closures.h"
 #include "sim/errors.h"
+#include "sim/particle_frame.h"
 #include "sim/scene/compile_scene.h"
 #include "sim/scene/scene.h"
 
@@ -49,6 +50,14 @@ bool hasLid(const Model& m) {
   for (const Plane& p : m.planes)
     if (p.name == "z+") return true;
   return false;
+}
+
+// the lid's lowest height over the stroke in the particle frame: L_z, or L_z - A for a lid that
+// moves relative to the bottom plate (lab-frame walls, sim/particle_frame.h) [m]
+double lowestLid(const Model& m) {
+  for (const Plane& p : m.planes)
+    if (p.name == "z+") return -p.offset - planeReach(m, p);
+  return m.box.size.z;
 }
 
 SceneError refuse(const std::string& key, const std::string& allowed, const std::string& reason) {
@@ -112,7 +121,7 @@ StabilityLimits stabilityLimits(const Model& m) {
     const double root = weight > 0 ? (-b + std::sqrt(b * b + 4 * weight * c)) / (2 * weight) : (b > 0 ? c / b : 1e300);
     L.overlapSafeStiffness = std::max(L.overlapSafeStiffness, 1.0 / (root * root));
   }
-  L.headroom = hasLid(m) ? m.box.size.z - m.bedHeight : 1e300;
+  L.headroom = hasLid(m) ? lowestLid(m) - m.bedHeight : 1e300;
   return L;
 }
 
@@ -174,7 +183,8 @@ std::vector<std::string> guardModel(Model& m, GuardSource source) {
     const std::string allowed = L.headroom > 0 ? "<= " + formatNumber(L.headroom / 2) + " m" : "0 (the bed fills the box)";
     throw refuse("vibration.amplitude", allowed,
                  "the plate stroke 2A = " + formatNumber(2 * A) + " m does not fit between the bed (" +
-                     formatNumber(m.bedHeight) + " m high) and the lid at " + formatNumber(m.box.size.z) + " m");
+                     formatNumber(m.bedHeight) + " m high) and the lid at " + formatNumber(lowestLid(m)) + " m" +
+                     (lowestLid(m) < m.box.size.z ? " (its lowest position: the lid moves relative to the bottom plate)" : ""));
   }
 
   // 4. the overlap a landing bed produces, against 1 % of d

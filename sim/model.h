@@ -37,11 +37,16 @@ struct PairParameters {
   double restitutionTangential = 1;  // e_t [-]
 };
 
-// A plane fixed to the box: points x with dot(normal, x) >= offset are inside. Walls of eq. 2.10.
+// A wall plane: points x with dot(normal, x) >= offset are inside. Walls of eq. 2.10. In a rigid box
+// every plane is fixed in the particle frame; with lab-frame walls that move relative to each other
+// (gas.moving_walls, thesis §2.3) a plane moves with motion * (z_box(t) - A) along z relative to
+// the particle frame (the bottom plate's frame): a z-normal plane shifts its offset, the side walls
+// only get the velocity motion * v_box(t) e_z, which enters the tangential part of the contact.
 struct Plane {
   Vec3 normal;        // unit, pointing into the domain
-  double offset = 0;  // [m]
+  double offset = 0;  // [m] at z_box = A (the rest position)
   std::string name;   // "x-", "x+", ..., or "plane N"
+  double motion = 0;  // s in {-1, 0, +1} [-] (0: fixed in the particle frame)
 };
 
 // One large sphere among small ones (thesis ch. 6): its own neighbor list through the cell grid,
@@ -84,6 +89,10 @@ struct Model {
   std::vector<PairParameters> wallPairs;  // (nSpecies), walls: infinite mass and radius, eq. 2.10
   Box box;
   std::vector<Plane> planes;         // the six box faces (those not disabled) + extra planes
+  bool movingPlanes = false;         // some plane has motion != 0 (sim/particle_frame.h)
+  bool frameFixed = false;           // the particle frame rests in the lab at z = A (bottom plate fixed)
+  double sideWallMotion = 0;         // Plane::motion of the side walls x-, x+, y-, y+ [-] (renderer)
+  double topWallMotion = 0;          // Plane::motion of the top plate z+ [-]
   Vibration vibration;               // eqs. 2.22-2.24
   Vec3 gravity{0, 0, -9.81};         // g [m/s^2] in the lab
   GasModel gas;

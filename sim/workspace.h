@@ -10,6 +10,12 @@
 
 namespace vibrobed::sim {
 
+// the wall planes at the current step, in the particle frame (sim/particle_frame.h)
+struct PlaneMotions {
+  std::vector<double> offset;   // [m] (planes)
+  std::vector<Vec3> velocity;   // [m/s] (planes)
+};
+
 // Half Verlet list in CSR form: owner i holds partners j > i, ascending (eq. 2.21).
 struct NeighborList {
   std::vector<std::int32_t> start;    // (nParticles + 1) offsets into partner
@@ -69,6 +75,7 @@ struct Workspace {
   std::vector<std::vector<Vec3>> threadForce;   // per-thread force accumulators (nThreads x nParticles)
   std::vector<std::vector<Vec3>> threadTorque;
   std::vector<Vec3> planeForce;                 // [N] force of the particles on each plane, last pass
+  PlaneMotions planeMotion;                     // moving planes only (Model::movingPlanes): this step's
   double speedLimit = 0;                        // [m/s] checkState's energy blow-up bound, set by prepareWorkspace
   bool forcesValid = false;                     // velocity Verlet: force holds F(t)
   double maxOverlapRatio = 0;                   // max delta / d of the last contact pass [-]

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "sim/vibration.h"
+#include "sim/particle_frame.h"
 
 namespace vibrobed::sim {
 
@@ -24,7 +24,7 @@ int lightestSpecies(const Model& m) {
 
 BedStats computeBedStats(const Model& model, const State& state) {
   BedStats b;
-  const BoxMotion box = boxMotionAt(model.vibration, state.time);
+  const BoxMotion box = particleFrameAt(model, state.time);  // the bottom plate (the particle frame) in the lab
   b.time = state.time;
   b.boxZ = box.z;
   b.meanHeight.assign(model.nSpecies, 0.0);

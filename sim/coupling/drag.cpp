@@ -19,11 +19,12 @@
 //    change by drag over one DT is at most (u - v) DT c/m / (1 + DT c/m) < |u - v|: no overshoot
 //    however stiff. The price is a one-DT lag and a drag reduced by 1/(1 + DT/tau_p), negligible
 //    for the thesis particles (DT/tau_p < 1e-3).
-//  * lab-frame gas (GasModel::frame, rigid box only): the particles stay in the box frame, whose
-//    dynamics with m (g - a_box) are those of the lab frame with the plates moving as bodies of
-//    infinite mass (eq. 2.10 with the wall velocity: contacts depend on relative positions and
-//    velocities only); the exchange takes their lab positions and velocities (toLabFrame), and
-//    F_d = c' (u - v) is the same in both frames.
+//  * lab-frame gas (GasModel::frame): the particles stay in the frame of the bottom plate
+//    (sim/particle_frame.h: the box frame with m (g - a_box) when the bottom vibrates, the lab
+//    frame when it is fixed), whose dynamics are those of the lab frame with the plates moving as
+//    bodies of infinite mass (eq. 2.10 with the wall velocity: contacts depend on relative
+//    positions and velocities only); the exchange takes their lab positions and velocities
+//    (toLabFrame: + the frame's lab offset and velocity), and F_d = c' (u - v) is the same in both.
 #include "sim/coupling/drag.h"
 
 #include <algorithm>
@@ -34,6 +35,7 @@
 #include "sim/gas/flow_solver.h"
 #include "sim/gas/grid.h"
 #include "sim/gas/moving_walls.h"
+#include "sim/particle_frame.h"
 #include "sim/vibration.h"
 
 namespace vibrobed::sim {
@@ -183,9 +185,9 @@ void ensureParticleWeights(const Model& model, const State& state, Workspace& wo
 }  // namespace
 
 void toLabFrame(const Model& model, double t, std::vector<Vec3>& position, std::vector<Vec3>& velocity) {
-  const BoxMotion box = boxMotionAt(model.vibration, t);  // eqs. 2.22-2.23
-  for (Vec3& x : position) x.z += box.z;
-  for (Vec3& v : velocity) v.z += box.v;
+  const BoxMotion frame = particleFrameAt(model, t);  // eqs. 2.22-2.23, or at rest at A
+  for (Vec3& x : position) x.z += frame.z;
+  for (Vec3& v : velocity) v.z += frame.v;
 }
 
 void mapDragToGrid(const Model& model, State& state, Workspace& work) {

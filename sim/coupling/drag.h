@@ -16,8 +16,8 @@ void mapDragToGrid(const Model& model, State& state, Workspace& work);
 // gas step, to state.force of each mobile particle (invMass > 0). See drag.cpp for the scheme.
 void addDragForces(const Model& model, State& state, Workspace& work);
 
-// Box frame -> lab frame (eqs. 2.22-2.23): z + z_box(t), v_z + v_box(t), for the exchange with a
-// lab-frame gas (GasModel::frame).
+// Particle frame -> lab frame (eqs. 2.22-2.23): z + z_box(t), v_z + v_box(t) when the bottom plate
+// moves, z + A when it is fixed (sim/particle_frame.h), for the exchange with a lab-frame gas.
 void toLabFrame(const Model& model, double t, std::vector<Vec3>& position, std::vector<Vec3>& velocity);
 
 // Allocates the gas fields, eps from the particles, hydrostatic p, drag coefficients. Call after

@@ -70,7 +70,7 @@ void computeVoidFraction(const Model& model, State& state, Workspace& work) {
   const GasGrid g(model.gas);
   GasParticleWeights& pw = work.gas.particleWeights;
   if (model.gas.labFrame() && state.nParticles > 0) {
-    // the lab-frame grid sees the particles at their lab positions (box frame + z_box(t))
+    // the lab-frame grid sees the particles at their lab positions (particle frame + its lab offset)
     std::vector<Vec3> position = state.position, velocity;
     toLabFrame(model, state.time, position, velocity);
     computeParticleWeights(model, position, state.radius, state.species, state.nParticles, pw);

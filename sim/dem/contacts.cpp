@@ -6,13 +6,13 @@
 
 #include "sim/dem/contact_law.h"
 #include "sim/dem/forces.h"
-#include "sim/vibration.h"
+#include "sim/particle_frame.h"
 
 namespace vibrobed::sim {
 
 void clearForcesAddBody(const Model& model, State& state, const Workspace& work) {
-  const BoxMotion box = boxMotionAt(model.vibration, state.time);
-  const Vec3 g = model.gravity - Vec3{0, 0, box.a};  // box frame: g - a_box(t)
+  const BoxMotion frame = particleFrameAt(model, state.time);
+  const Vec3 g = model.gravity - Vec3{0, 0, frame.a};  // particle frame: g - a_box(t), eq. 2.1 (g when the bottom is fixed)
   const int n = state.nParticles;
   // the same static partition as the contact reduction and the integration: each thread keeps
   // its particles' cache lines
@@ -119,35 +119,53 @@ void addContactForces(const Model& model, State& state, Workspace& work) {
   work.maxOverlapRatio = *std::max_element(ratio.begin(), ratio.end());
 }
 
-void addWallForces(const Model& model, State& state, Workspace& work) {
+namespace {
+
+// kMoving: the planes' offsets and velocities of this step (PlaneMotions); else fixed planes
+template <bool kMoving>
+double wallLoop(const Model& model, State& state, Workspace& work, const PlaneMotions* motion) {
   const WallList& wl = work.walls;
   const bool history = model.tangentialHistory;
   const double dt = model.particleTimeStep;
   double maxRatio = work.maxOverlapRatio;
-  work.planeForce.assign(model.planes.size(), Vec3{});
   for (size_t k = 0; k < wl.particle.size(); ++k) {
     const int i = wl.particle[k];
-    const Plane& pl = model.planes[wl.plane[k]];
+    const int p = wl.plane[k];
+    const Plane& pl = model.planes[p];
     const double ri = state.radius[i];
-    const double gap = dot(pl.normal, state.position[i]) - pl.offset;
+    const double gap = dot(pl.normal, state.position[i]) - (kMoving ? motion->offset[p] : pl.offset);
     Vec3 none{};
     Vec3& xi = history ? work.walls.history[k] : none;
     if (gap >= ri) {
       if (history) xi = {};
       continue;
     }
-    // the wall is body b: infinite radius and mass, at rest in the box frame (eq. 2.10)
+    // the wall is body b: infinite radius and mass (eq. 2.10), at rest in the particle frame or
+    // moving with its own velocity (the contact law takes the relative velocity)
     const Vec3 n = -pl.normal;
     const double overlap = ri - gap;
     maxRatio = std::max(maxRatio, overlap / (2 * ri));
-    const Vec3 vRel = state.velocity[i] + cross(ri * state.angularVelocity[i], n);
+    Vec3 vRel = state.velocity[i] + cross(ri * state.angularVelocity[i], n);
+    if (kMoving) vRel -= motion->velocity[p];
     const ContactResult c = contactLaw(model.wallPairs[state.species[i]], n, overlap, vRel, wl.sqrtMass[k], xi, dt,
                                        history);
     state.force[i] += c.force;
-    work.planeForce[wl.plane[k]] -= c.force;
+    work.planeForce[p] -= c.force;
     if (history) state.torque[i] += ri * cross(n, c.force);
   }
-  work.maxOverlapRatio = maxRatio;
+  return maxRatio;
+}
+
+}  // namespace
+
+void addWallForces(const Model& model, State& state, Workspace& work) {
+  work.planeForce.assign(model.planes.size(), Vec3{});
+  if (model.movingPlanes) {
+    planeMotionsAt(model, state.time, work.planeMotion);  // once per step, not per contact
+    work.maxOverlapRatio = wallLoop<true>(model, state, work, &work.planeMotion);
+  } else {
+    work.maxOverlapRatio = wallLoop<false>(model, state, work, nullptr);
+  }
 }
 
 }  // namespace vibrobed::sim

@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include "sim/dem/intruder.h"
+#include "sim/particle_frame.h"
 
 namespace vibrobed::sim {
 
@@ -200,7 +201,8 @@ void buildWalls(const Model& model, const State& state, Workspace& work) {
     if (state.invMass[i] == 0 || i == work.intruder.index) continue;  // the intruder meets walls in intruder.cpp
     for (int p = 0; p < static_cast<int>(model.planes.size()); ++p) {
       const Plane& pl = model.planes[p];
-      if (dot(pl.normal, state.position[i]) - pl.offset < state.radius[i] + model.neighborSkin) {
+      // a moving plane (Plane::motion) is listed for its closest approach over the stroke
+      if (dot(pl.normal, state.position[i]) - pl.offset < state.radius[i] + model.neighborSkin + planeReach(model, pl)) {
         wl.particle.push_back(i);
         wl.plane.push_back(p);
         wl.sqrtMass.push_back(std::sqrt(1.0 / state.invMass[i]));

@@ -10,6 +10,7 @@
 #include "sim/dem/packing.h"
 #include "sim/gas/compile_gas.h"
 #include "sim/guard.h"
+#include "sim/particle_frame.h"
 
 namespace vibrobed::sim {
 
@@ -177,6 +178,47 @@ void readGluedWalls(SceneReader& r, Model& m, State& st, PackingOptions& pack) {
     if (f == "y-") pack.regionLo.y = layer;
     if (f == "y+") pack.regionHi.y = L.y - layer;
   }
+}
+
+// lab-frame walls that move relative to each other (gas.moving_walls other than "both", thesis
+// §2.3): the particles stay in the frame of the bottom plate (sim/particle_frame.h); with a
+// vibrating bottom (a piston) the side walls and the top are fixed in the lab and move with
+// -v_box(t) in that frame, with a fixed bottom the particle frame is the lab frame and only a
+// moving top plate moves (+v_box(t))
+void setWallMotion(Model& m) {
+  const GasModel& gas = m.gas;
+  if (!gas.enabled || !gas.labFrame() || (gas.bottomMoves && gas.topMoves) || m.vibration.amplitude == 0) return;
+  m.frameFixed = !gas.bottomMoves;
+  const double frame = gas.bottomMoves ? 1.0 : 0.0;  // the particle frame's motion in the lab, in units of z_box - A
+  m.sideWallMotion = 0.0 - frame;
+  m.topWallMotion = (gas.topMoves ? 1.0 : 0.0) - frame;
+  for (Plane& p : m.planes) {
+    if (p.name == "z-") continue;
+    p.motion = p.name == "z+" ? m.topWallMotion : m.sideWallMotion;
+    m.movingPlanes = m.movingPlanes || p.motion != 0;
+  }
+}
+
+// the combinations with moving walls that vibrobed does not model, refused before stepping
+void checkWallMotion(SceneReader& r, const Model& m) {
+  if (!m.movingPlanes) return;
+  int mobile = 0;
+  for (const Species& sp : m.species) mobile += sp.count;
+  const std::string mode = m.gas.bottomMoves ? "\"bottom\"" : "\"top\"";
+  for (const Plane& p : m.planes)
+    if (mobile > 0 && p.name.rfind("plane", 0) == 0)
+      throw r.error("box.plane", "no extra planes with gas.moving_walls = " + mode + " (or gas.moving_walls = \"both\")",
+                    "an extra plane would have to move with one of the walls; vibrobed does not model it");
+  if (r.has("box.rough_walls"))
+    for (const std::string& f : r.texts("box.rough_walls.faces", {"x-", "x+", "y-", "y+"}))
+      for (const Plane& p : m.planes)
+        if (p.name == f && p.motion != 0)
+          throw r.error("box.rough_walls.faces", "faces fixed to the bottom plate (here: z-" +
+                            std::string(m.sideWallMotion == 0 ? ", x-, x+, y-, y+" : "") + ") with gas.moving_walls = " + mode,
+                        "glued beads on wall " + f + " would move relative to the particles' frame; vibrobed does not model it");
+  if (m.intruder.enabled)
+    throw r.error("intruder", "no intruder with gas.moving_walls = " + mode + " (or gas.moving_walls = \"both\")",
+                  "the intruder's wall contacts are fixed to the box");
 }
 
 // [intruder]: one large sphere as an extra species (thesis ch. 6); its particle is added after the deposit
@@ -351,8 +393,13 @@ Compiled compileScene(const Scene& scene) {
   if (total > kMaxParticles)
     throw r.error("species", "at most " + formatNumber(kMaxParticles) + " particles in all", formatNumber(total) + " particles");
 
+  setWallMotion(m);
+  checkWallMotion(r, m);
   PackingOptions pack;
   readGluedWalls(r, m, st, pack);
+  // a moving lid: deposit below its lowest position over the stroke (sim/particle_frame.h)
+  for (const Plane& p : m.planes)
+    if (p.name == "z+") pack.regionHi.z = std::min(pack.regionHi.z, -p.offset - planeReach(m, p));
   pack.layered = r.choice("packing.mode", "mixed", {"mixed", "layered"}) == "layered";
   pack.candidates = r.integer("packing.candidates", 32, Range::closed(1, 256));
   m.settleTime = r.number("packing.settle_time", 0.0, Range::nonNegative(100, "s"));
@@ -394,12 +441,6 @@ Compiled compileScene(const Scene& scene) {
                             : std::max(0.2 * rMaxAll, 50.0 * m.vibration.amplitude * m.vibration.omega() * m.particleTimeStep);
   if (m.intruder.enabled && m.intruder.moveSkin == 0) m.intruder.moveSkin = 2 * m.neighborSkin;
   addIntruderParticle(r, m, st);
-  // lab-frame gas (§2.3) with particles: the rigid box only. The particles stay in the box frame
-  // (coupling/drag.cpp); with one plate fixed in the lab the box frame is no rigid frame and the
-  // plates would have to move relative to each other in the contact law, which vibrobed does not model
-  if (m.gas.enabled && m.gas.labFrame() && st.nParticles > 0 && !(m.gas.bottomMoves && m.gas.topMoves))
-    throw r.error("gas.moving_walls", "\"both\" for scenes with particles (a piston: gas only, species count 0)",
-                  "vibrobed does not model particles between plates that move relative to each other");
   // the run starts settling at t = -settle_time; the vibration starts at vibration.start_time >= 0
   m.vibration.startTime = vibStart;
   st.time = -m.settleTime;
