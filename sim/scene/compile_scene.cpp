@@ -184,10 +184,10 @@ void readGluedWalls(SceneReader& r, Model& m, State& st, PackingOptions& pack) {
 // §2.3): the particles stay in the frame of the bottom plate (sim/particle_frame.h); with a
 // vibrating bottom (a piston) the side walls and the top are fixed in the lab and move with
 // -v_box(t) in that frame, with a fixed bottom the particle frame is the lab frame and only a
-// moving top plate moves (+v_box(t))
+// moving top plate moves (+v_box(t)). Also in vacuum (gas.pressure = 0): the walls still move.
 void setWallMotion(Model& m) {
   const GasModel& gas = m.gas;
-  if (!gas.enabled || !gas.labFrame() || (gas.bottomMoves && gas.topMoves) || m.vibration.amplitude == 0) return;
+  if (!gas.labFrame() || (gas.bottomMoves && gas.topMoves) || m.vibration.amplitude == 0) return;
   m.frameFixed = !gas.bottomMoves;
   const double frame = gas.bottomMoves ? 1.0 : 0.0;  // the particle frame's motion in the lab, in units of z_box - A
   m.sideWallMotion = 0.0 - frame;

@@ -110,7 +110,9 @@ TEST(MovingWalls, LabFrameSceneErrors) {
   EXPECT_THROW(compileGas(reader, m), SceneError);
 }
 
-TEST(MovingWalls, LabFramePistonWithParticlesIsRefused) {
+// particles with a lab-frame piston (issue 8 item 2, tests/sim/particle_frame_test.cpp): they stay
+// in the piston's frame, the side walls and the top are fixed in the lab and move with -v_box there
+TEST(MovingWalls, LabFramePistonWithParticlesMovesTheOtherWalls) {
   const std::string scene = R"([box]
 size = [2e-3, 1e-3, 4e-3]
 [[species]]
@@ -125,12 +127,10 @@ frame = "lab"
 moving_walls = "bottom"
 cells = [4, 1, 8]
 )";
-  try {
-    compileScene(parseScene(scene, "lab.toml"));
-    FAIL() << "lab-frame piston with particles compiled";
-  } catch (const SceneError& e) {
-    EXPECT_EQ(e.key, "gas.moving_walls");
-  }
+  const Compiled c = compileScene(parseScene(scene, "lab.toml"));
+  EXPECT_TRUE(c.model.movingPlanes);
+  EXPECT_FALSE(c.model.frameFixed);
+  for (const Plane& p : c.model.planes) EXPECT_EQ(p.motion, p.name == "z-" ? 0.0 : -1.0) << p.name;
 }
 
 // appendix B in the lab frame at reduced duration (the thesis durations: MovingWallsLong)
