@@ -180,7 +180,11 @@ std::vector<std::string> guardModel(Model& m, GuardSource source) {
   // 3. the plate stroke under the lid: bed height + 2 A <= L_z
   const double A = m.vibration.amplitude;
   if (A > 0 && 2 * A > L.headroom) {
-    const std::string allowed = L.headroom > 0 ? "<= " + formatNumber(L.headroom / 2) + " m" : "0 (the bed fills the box)";
+    // a lid moving relative to the bottom plate comes down by A itself: 2 A <= L_z - A - bed
+    const double lidDrop = hasLid(m) ? m.box.size.z - lowestLid(m) : 0.0;
+    const double fit = L.headroom + lidDrop;  // L_z - bed
+    const double limit = lidDrop > 0 ? fit / 3 : fit / 2;
+    const std::string allowed = limit > 0 ? "<= " + formatNumber(limit) + " m" : "0 (the bed fills the box)";
     throw refuse("vibration.amplitude", allowed,
                  "the plate stroke 2A = " + formatNumber(2 * A) + " m does not fit between the bed (" +
                      formatNumber(m.bedHeight) + " m high) and the lid at " + formatNumber(lowestLid(m)) + " m" +

@@ -21,7 +21,7 @@ struct StabilityLimits {
   double impactSpeed = 0;         // bed-plate impact speed 2 A w assumed above Gamma = 1 [m/s]
   double expectedOverlap = 0;     // largest expected overlap / d (impact + weight of the column) [-]
   double overlapSafeStiffness = 0;  // the k_n that would keep expectedOverlap at 1 % of d [N/m]
-  double headroom = 0;            // L_z - bed height [m] (1e300 without a lid)
+  double headroom = 0;            // lid's lowest position (L_z, or L_z - A when it moves relative to the bottom plate) - bed height [m] (1e300 without a lid)
 };
 
 StabilityLimits stabilityLimits(const Model& model);

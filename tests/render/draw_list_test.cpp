@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "sim/vibration.h"
 
@@ -173,6 +174,67 @@ TEST(DrawListTest, GasArrowsAndFieldFromAGrid) {
   view.fieldSlice = -1;
   const DrawList pressure = buildDrawList(f.model, f.state, view, &grid);
   EXPECT_DOUBLE_EQ(pressure.fieldLegend.lo, 1e5 + 0.5);
+}
+
+// lab-frame walls that move relative to each other (sim/particle_frame.h): in a piston scene the
+// side walls and the top are fixed in the lab and only the bottom plate moves
+TEST(DrawListTest, PistonColumnStaysFixedInTheLabWhileThePlateMoves) {
+  Fixture f;
+  f.model.planes.push_back({{0, 0, -1}, -6e-3, "z+"});
+  for (sim::Plane& p : f.model.planes) p.motion = p.name == "z-" ? 0.0 : -1.0;
+  f.model.movingPlanes = true;
+  f.model.sideWallMotion = f.model.topWallMotion = -1;
+  const double A = 0.5e-3;
+  auto plateTop = [](const DrawList& l) {
+    float top = -1;
+    for (size_t v = 2; v < l.wallTriangles.size(); v += 3) top = std::max(top, l.wallTriangles[v]);
+    return top;
+  };
+  auto edgeRange = [](const DrawList& l, float& lo, float& hi) {
+    lo = 1e9f, hi = -1e9f;
+    for (size_t v = 2; v < l.lines.size(); v += 3) lo = std::min(lo, l.lines[v]), hi = std::max(hi, l.lines[v]);
+  };
+  f.state.time = 0.005;  // piston at its top, z_box = 2 A
+  const DrawList up = buildDrawList(f.model, f.state, {});
+  f.state.time = 0.015;  // at its bottom, z_box = 0
+  const DrawList down = buildDrawList(f.model, f.state, {});
+  float loUp, hiUp, loDown, hiDown;
+  edgeRange(up, loUp, hiUp);
+  edgeRange(down, loDown, hiDown);
+  std::printf("piston: outline z = [%.4g, %.4g] m (up) / [%.4g, %.4g] m (down), plate top %.4g / %.4g m\n", loUp, hiUp,
+              loDown, hiDown, plateTop(up), plateTop(down));
+  ASSERT_EQ(up.lines.size(), down.lines.size());
+  for (size_t v = 0; v < up.lines.size(); ++v) EXPECT_NEAR(up.lines[v], down.lines[v], 1e-9) << v;  // the column is fixed
+  EXPECT_NEAR(loUp, 0.0, 1e-9);            // from the piston's lowest position
+  EXPECT_NEAR(hiUp, 6e-3 + A, 1e-9);       // to the top, fixed at L_z + A in the lab
+  EXPECT_NEAR(plateTop(up), 2 * A, 1e-9);  // the plate moves
+  EXPECT_NEAR(plateTop(down), 0.0, 1e-9);
+  EXPECT_NEAR(up.center[2], float(f.state.position[0].z + 2 * A), 1e-9);
+}
+
+TEST(DrawListTest, LidMovingOverAFixedBottomIsDrawnAsASecondPlate) {
+  Fixture f;
+  f.model.planes.push_back({{0, 0, -1}, -6e-3, "z+", 1.0});
+  f.model.movingPlanes = f.model.frameFixed = true;
+  f.model.topWallMotion = 1;
+  const double A = 0.5e-3;
+  auto highest = [](const DrawList& l) {
+    float top = -1;
+    for (size_t v = 2; v < l.wallTriangles.size(); v += 3) top = std::max(top, l.wallTriangles[v]);
+    return top;
+  };
+  f.state.time = 0.005;
+  const DrawList up = buildDrawList(f.model, f.state, {});
+  f.state.time = 0.015;
+  const DrawList down = buildDrawList(f.model, f.state, {});
+  const double t = kPlateThicknessFraction * 6e-3;
+  std::printf("lid over a fixed bottom: lid slab top %.5g / %.5g m, particle 0 at z %.4g / %.4g m\n", highest(up),
+              highest(down), up.center[2], down.center[2]);
+  EXPECT_NEAR(up.boxZ, A, 1e-15);  // the particle frame rests at z = A
+  EXPECT_NEAR(down.boxZ, A, 1e-15);
+  EXPECT_NEAR(highest(up), A + 6e-3 + A + t, 1e-8);
+  EXPECT_NEAR(highest(down), A + 6e-3 - A + t, 1e-8);
+  EXPECT_FLOAT_EQ(up.center[2], down.center[2]);
 }
 
 }  // namespace
