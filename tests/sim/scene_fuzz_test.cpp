@@ -206,6 +206,14 @@ bool tooBigToTry(const Scene& s) {
     double n = 1;
     for (const toml::node& c : *cells) n *= std::max(1.0, c.value<double>().value_or(1.0));
     if (n > 2e5) return true;
+  } else if (s.root["gas"].as_table()) {
+    // no gas.cells: the default grid of ~3.3e-4 x box depth x 4e-4 m cells (compile_gas.cpp), which
+    // a large box (the impact preset without its cells line) makes millions of cells
+    const toml::array* size = s.root["box"]["size"].as_array();
+    if (size && size->size() == 3) {
+      const double lx = (*size)[0].value<double>().value_or(0), lz = (*size)[2].value<double>().value_or(0);
+      if (std::isfinite(lx) && std::isfinite(lz) && (lx / 3.3e-4) * (lz / 4.0e-4) > 2e5) return true;
+    }
   }
   return false;
 }
