@@ -1,7 +1,7 @@
 // step(): the stages of one gas step DT in the thesis order (fig. 2.13, appendix C).
 //  1. for each particle sub-step Delta t (particleStepsPerGasStep of them):
 //     a. neighbor list, rebuilt when a particle moved more than half the skin (eq. 2.21)
-//     b. body forces m (g - a_box(t)) in the box frame (eq. 2.1)
+//     b. body forces m (g - a_box(t)) in the particle frame (eq. 2.1; m g when the bottom is fixed in the lab)
 //     c. contact forces, particle-particle (eqs. 2.2-2.9) and particle-wall (eq. 2.10), then the
 //        intruder's (thesis ch. 6: its own list, walls without the guide faces)
 //     d. gas drag and pressure-gradient force (eqs. 2.11-2.13), when the gas is enabled
