@@ -56,6 +56,9 @@ int depositParticles(const Model& model, const PackingOptions& options, State& s
     }
   }
   if (!options.layered) std::shuffle(pending.begin(), pending.end(), rng);
+  // nothing to deposit (hand-placed particles, gas-only scenes): without particles rMax is 0 and the
+  // column grid below would be 3000 x 3000 empty cells, 0.2 s of page faults per compiled scene
+  if (pending.empty()) return 0;
   for (int i = 0; i < state.nParticles; ++i) rMax = std::max(rMax, state.radius[i]);
 
   const Vec3 L = model.box.size;
