@@ -15,16 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "support/run_binary.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using vibrobed::test::readFile;
 
 double number(const std::string& json, const std::string& key) {
   std::smatch m;
