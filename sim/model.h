@@ -30,6 +30,7 @@ struct Species {
 struct PairParameters {
   double normalStiffness = 0;      // k_n [N/m], eq. 2.2
   double tangentialStiffness = 0;  // k_t [N/m], eq. 2.18
+  double negativeTangentialCompliance = 0;  // -1 / k_t [m/N], set with k_t (the sliding spring, no division per contact)
   double normalDamping = 0;        // c_n: eta_n = c_n sqrt(m_eff) [sqrt(kg)/s], eq. 2.7 with k_n folded in
   double tangentialDamping = 0;    // c_t: eta_t = c_t sqrt(m_eff) (m'_eff = 2/7 m_eff folded in), eq. 2.8
   double friction = 0;             // mu [-], eq. 2.5

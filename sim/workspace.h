@@ -66,6 +66,12 @@ struct CellGrid {
   std::vector<std::int32_t> cellOf;    // (nParticles)
 };
 
+// One thread's touching pairs of the last contact pass (sim/dem/contacts.cpp), reused every step.
+struct ContactScratch {
+  std::vector<std::int32_t> entry;  // neighbor-list entry k of each touching pair, ascending
+  std::vector<std::int32_t> owner;  // its owner i
+};
+
 struct Workspace {
   NeighborList neighbors;
   WallList walls;
@@ -74,6 +80,7 @@ struct Workspace {
   int nThreads = 1;
   std::vector<std::vector<Vec3>> threadForce;   // per-thread force accumulators (nThreads x nParticles)
   std::vector<std::vector<Vec3>> threadTorque;
+  std::vector<ContactScratch> contactScratch;   // (nThreads)
   std::vector<Vec3> planeForce;                 // [N] force of the particles on each plane, last pass
   PlaneMotions planeMotion;                     // moving planes only (Model::movingPlanes): this step's
   double speedLimit = 0;                        // [m/s] checkState's energy blow-up bound, set by prepareWorkspace

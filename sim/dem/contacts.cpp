@@ -26,7 +26,19 @@ void clearForcesAddBody(const Model& model, State& state, const Workspace& work)
 
 namespace {
 
-template <bool kHistory>
+bool samePairParameters(const PairParameters& a, const PairParameters& b) {
+  return a.normalStiffness == b.normalStiffness && a.tangentialStiffness == b.tangentialStiffness &&
+         a.normalDamping == b.normalDamping && a.tangentialDamping == b.tangentialDamping && a.friction == b.friction &&
+         a.negativeTangentialCompliance == b.negativeTangentialCompliance;
+}
+
+// Two passes over thread t's owners. The first finds the touching entries of the list without a
+// branch on the touching test (in a packed bed about half the entries touch, in no pattern the
+// branch predictor can learn); the second applies the contact law to those only, in list order, so
+// every force sum runs in the same order as a single loop over the list would.
+// kOnePair: every pair of species has the same parameters (one species, or identical ones), so they
+// are not looked up per contact
+template <bool kHistory, bool kOnePair>
 double contactLoop(const Model& model, State& state, Workspace& work, int t, Vec3* force, Vec3* torque) {
   const NeighborList& nl = work.neighbors;
   const Vec3* pos = state.position.data();
@@ -39,41 +51,101 @@ double contactLoop(const Model& model, State& state, Workspace& work, int t, Vec
   Vec3* hist = kHistory ? work.neighbors.history.data() : nullptr;
   const double dt = model.particleTimeStep;
   const int nS = model.nSpecies;
-  double maxRatio = 0;
-  for (int i = nl.threadBegin[t]; i < nl.threadBegin[t + 1]; ++i) {
+  const int iBegin = nl.threadBegin[t], iEnd = nl.threadBegin[t + 1];
+
+  ContactScratch& cs = work.contactScratch[t];
+  const size_t nEntries = static_cast<size_t>(nl.start[iEnd] - nl.start[iBegin]);
+  if (cs.entry.size() < nEntries) {
+    cs.entry.resize(nEntries);
+    cs.owner.resize(nEntries);
+  }
+  std::int32_t* entry = cs.entry.data();
+  std::int32_t* owner = cs.owner.data();
+  int nTouch = 0;
+  for (int i = iBegin; i < iEnd; ++i) {
     const Vec3 pi = pos[i];
     const double ri = rad[i];
-    Vec3 fi{}, ti{};
     for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
       const int j = partner[k];
-      const Vec3 d = pos[j] - pi;
       const double sum = ri + rad[j];
-      const double d2 = norm2(d);
-      if (d2 >= sum * sum) {
-        if (kHistory && (hist[k].x != 0 || hist[k].y != 0 || hist[k].z != 0)) hist[k] = {};  // contact broken: spring released
-        continue;
+      const bool touch = norm2(pos[j] - pi) < sum * sum;
+      entry[nTouch] = k;
+      owner[nTouch] = i;
+      nTouch += touch;
+      if (kHistory) hist[k] = double(touch) * hist[k];  // contact broken: spring released (stored either way: no branch)
+    }
+  }
+
+  // pass 2: the contact law, two contacts at a time (sim/dem/contact_law.h); the forces are then
+  // summed contact by contact in list order
+  using lanes::Vd;
+  using lanes::V3;
+  Vd maxOverlap = {0, 0}, maxDiameter = {1, 1};
+  const auto lanePair = [](const PairParameters& p0, const PairParameters& p1) {
+    return LawParameters<Vd>{{p0.normalStiffness, p1.normalStiffness},
+                             {p0.tangentialStiffness, p1.tangentialStiffness},
+                             {p0.normalDamping, p1.normalDamping},
+                             {p0.tangentialDamping, p1.tangentialDamping},
+                             {p0.friction, p1.friction},
+                             {p0.negativeTangentialCompliance, p1.negativeTangentialCompliance}};
+  };
+  const LawParameters<Vd> onePair = lanePair(model.pairs[0], model.pairs[0]);
+  int i = -1;
+  Vec3 fi{}, ti{};
+  const auto flushOwner = [&] {
+    if (i >= 0) {
+      force[i] += fi;
+      torque[i] += ti;
+    }
+  };
+  for (int c = 0; c < nTouch; c += 2) {
+    const int c1 = std::min(c + 1, nTouch - 1);  // an odd last contact fills both lanes
+    const int i0 = owner[c], i1 = owner[c1];
+    const int k0 = entry[c], k1 = entry[c1];
+    const int j0 = partner[k0], j1 = partner[k1];
+    const auto lane = [](const Vec3& a, const Vec3& b) { return V3{Vd{a.x, b.x}, Vd{a.y, b.y}, Vd{a.z, b.z}}; };
+    const V3 d = lane(pos[j0], pos[j1]) - lane(pos[i0], pos[i1]);
+    const Vd ri = {rad[i0], rad[i1]}, rj = {rad[j0], rad[j1]};
+    const Vd sum = ri + rj;
+    const Vd dist = squareRoot(norm2(d));
+    const V3 n = (1.0 / dist) * d;  // eq. 2.3
+    const Vd overlap = sum - dist;
+    // the largest overlap / d so far, compared without dividing: a/b > c/e <=> a e > c b (b, e > 0)
+    const Vd diameter = 2.0 * select(rj < ri, rj, ri);
+    const auto larger = overlap * maxDiameter > maxOverlap * diameter;
+    maxOverlap = select(larger, overlap, maxOverlap);
+    maxDiameter = select(larger, diameter, maxDiameter);
+    // contact-point velocity of i relative to j
+    const V3 vRel = lane(vel[i0], vel[i1]) - lane(vel[j0], vel[j1]) +
+                    cross(ri * lane(omega[i0], omega[i1]) + rj * lane(omega[j0], omega[j1]), n);
+    const LawParameters<Vd> p = kOnePair ? onePair : lanePair(model.pairs[sp[i0] * nS + sp[j0]], model.pairs[sp[i1] * nS + sp[j1]]);
+    const Vd sqrtM = {sqrtMeff[k0], sqrtMeff[k1]};
+    V3 xi{};
+    if (kHistory) xi = lane(hist[k0], hist[k1]);
+    const V3 f = contactLawT<kHistory>(p, n, overlap, vRel, sqrtM, xi, dt);
+    const V3 arm = cross(n, f);  // torques R_i n x F and R_j n x F
+    const int nLanes = c1 > c ? 2 : 1;
+    for (int l = 0; l < nLanes; ++l) {
+      const int il = l ? i1 : i0, jl = l ? j1 : j0;
+      if (il != i) {
+        flushOwner();
+        i = il;
+        fi = {};
+        ti = {};
       }
-      const double dist = std::sqrt(d2);
-      const Vec3 n = (1.0 / dist) * d;  // eq. 2.3
-      const double overlap = sum - dist;
-      maxRatio = std::max(maxRatio, overlap / (2 * std::min(ri, rad[j])));
-      // contact-point velocity of i relative to j
-      const Vec3 vRel = vel[i] - vel[j] + cross(ri * omega[i] + rad[j] * omega[j], n);
-      Vec3 dummy{};
-      const ContactResult c = contactLaw(model.pairs[sp[i] * nS + sp[j]], n, overlap, vRel, sqrtMeff[k],
-                                         kHistory ? hist[k] : dummy, dt, kHistory);
-      fi += c.force;
-      force[j] -= c.force;
+      const Vec3 fl{f.x[l], f.y[l], f.z[l]};
+      fi += fl;
+      force[jl] -= fl;
       if (kHistory) {
-        const Vec3 arm = cross(n, c.force);  // torques R_i n x F and R_j n x F
-        ti += ri * arm;
-        torque[j] += rad[j] * arm;
+        const Vec3 al{arm.x[l], arm.y[l], arm.z[l]};
+        hist[l ? k1 : k0] = {xi.x[l], xi.y[l], xi.z[l]};
+        ti += ri[l] * al;
+        torque[jl] += rj[l] * al;
       }
     }
-    force[i] += fi;
-    torque[i] += ti;
   }
-  return maxRatio;
+  flushOwner();
+  return std::max(maxOverlap[0] / maxDiameter[0], maxOverlap[1] / maxDiameter[1]);
 }
 
 }  // namespace
@@ -85,7 +157,10 @@ void addContactForces(const Model& model, State& state, Workspace& work) {
     work.threadForce.assign(nThreads, {});
     work.threadTorque.assign(nThreads, {});
   }
+  if (static_cast<int>(work.contactScratch.size()) != nThreads) work.contactScratch.assign(nThreads, {});
   std::vector<double> ratio(nThreads, 0.0);
+  bool onePair = true;
+  for (const PairParameters& p : model.pairs) onePair = onePair && samePairParameters(p, model.pairs[0]);
 #pragma omp parallel num_threads(nThreads)
   {
     const int t = omp_get_thread_num();
@@ -103,8 +178,11 @@ void addContactForces(const Model& model, State& state, Workspace& work) {
       force = bf.data();
       torque = bt.data();
     }
-    ratio[t] = model.tangentialHistory ? contactLoop<true>(model, state, work, t, force, torque)
-                                       : contactLoop<false>(model, state, work, t, force, torque);
+    const bool history = model.tangentialHistory;
+    ratio[t] = onePair ? (history ? contactLoop<true, true>(model, state, work, t, force, torque)
+                                  : contactLoop<false, true>(model, state, work, t, force, torque))
+                       : (history ? contactLoop<true, false>(model, state, work, t, force, torque)
+                                  : contactLoop<false, false>(model, state, work, t, force, torque));
 #pragma omp barrier
     // reduction in fixed thread order, parallel over particles
 #pragma omp for schedule(static)
@@ -147,11 +225,10 @@ double wallLoop(const Model& model, State& state, Workspace& work, const PlaneMo
     maxRatio = std::max(maxRatio, overlap / (2 * ri));
     Vec3 vRel = state.velocity[i] + cross(ri * state.angularVelocity[i], n);
     if (kMoving) vRel -= motion->velocity[p];
-    const ContactResult c = contactLaw(model.wallPairs[state.species[i]], n, overlap, vRel, wl.sqrtMass[k], xi, dt,
-                                       history);
-    state.force[i] += c.force;
-    work.planeForce[p] -= c.force;
-    if (history) state.torque[i] += ri * cross(n, c.force);
+    const Vec3 f = contactLaw(model.wallPairs[state.species[i]], n, overlap, vRel, wl.sqrtMass[k], xi, dt, history);
+    state.force[i] += f;
+    work.planeForce[p] -= f;
+    if (history) state.torque[i] += ri * cross(n, f);
   }
   return maxRatio;
 }

@@ -123,11 +123,11 @@ void addIntruderForces(const Model& model, State& state, Workspace& work) {
     maxRatio = std::max(maxRatio, overlap / (2 * std::min(rI, rj)));
     const Vec3 vRel = state.velocity[I] - state.velocity[j] + cross(rI * state.angularVelocity[I] + rj * state.angularVelocity[j], n);
     const double sqrtMeff = std::sqrt(1.0 / (state.invMass[I] + state.invMass[j]));
-    const ContactResult c = contactLaw(model.pair(sI, state.species[j]), n, overlap, vRel, sqrtMeff, xi, dt, history);
-    fI += c.force;
-    state.force[j] -= c.force;
+    const Vec3 f = contactLaw(model.pair(sI, state.species[j]), n, overlap, vRel, sqrtMeff, xi, dt, history);
+    fI += f;
+    state.force[j] -= f;
     if (history) {
-      const Vec3 arm = cross(n, c.force);
+      const Vec3 arm = cross(n, f);
       tI += rI * arm;
       state.torque[j] += rj * arm;
     }
@@ -146,10 +146,10 @@ void addIntruderForces(const Model& model, State& state, Workspace& work) {
     const double overlap = rI - gap;
     maxRatio = std::max(maxRatio, overlap / (2 * rI));
     const Vec3 vRel = state.velocity[I] + cross(rI * state.angularVelocity[I], n);
-    const ContactResult c = contactLaw(model.wallPairs[sI], n, overlap, vRel, std::sqrt(1.0 / state.invMass[I]), xi, dt, history);
-    fI += c.force;
-    work.planeForce[p] -= c.force;
-    if (history) tI += rI * cross(n, c.force);
+    const Vec3 f = contactLaw(model.wallPairs[sI], n, overlap, vRel, std::sqrt(1.0 / state.invMass[I]), xi, dt, history);
+    fI += f;
+    work.planeForce[p] -= f;
+    if (history) tI += rI * cross(n, f);
   }
   if (model.intruder.guided) fI.y = 0;  // the frictionless guides take the y force
   state.force[I] += fI;

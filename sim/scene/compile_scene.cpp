@@ -290,6 +290,7 @@ PairParameters derivePair(double kn, double ktGiven, double en, double et, doubl
   p.tangentialStiffness = ktGiven > 0 ? ktGiven : kn * (2.0 / 7.0) * (M_PI * M_PI + lt * lt) / (M_PI * M_PI + ln * ln);
   p.normalDamping = dampingFactor(en) * std::sqrt(kn);                               // eq. 2.7
   p.tangentialDamping = dampingFactor(et) * std::sqrt(p.tangentialStiffness * 2.0 / 7.0);  // eq. 2.8 with m'_eff
+  p.negativeTangentialCompliance = -1.0 / p.tangentialStiffness;
   p.friction = mu;
   p.restitutionNormal = en;
   p.restitutionTangential = et;
