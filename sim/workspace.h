@@ -21,6 +21,8 @@ struct NeighborList {
   std::vector<std::int32_t> start;    // (nParticles + 1) offsets into partner
   std::vector<std::int32_t> partner;  // (nEntries) j
   std::vector<Vec3> history;          // tangential spring xi [m] (nEntries), empty when mu == 0
+  std::vector<std::uint8_t> touched;  // (nEntries, with history) 1: touched at the last contact pass or
+                                      // carries a spring over the rebuild; history != 0 only where 1
   std::vector<double> sqrtReducedMass;  // sqrt(m_eff) [sqrt(kg)] (nEntries), eq. 2.9, set at build
   std::vector<Vec3> positionAtBuild;  // [m] (nParticles) for the half-skin rebuild criterion
   std::vector<int> threadBegin;       // owner ranges per thread, balanced on entries (nThreads + 1)
@@ -42,6 +44,8 @@ struct WallList {
   std::vector<std::int32_t> plane;     // (nEntries)
   std::vector<double> sqrtMass;        // sqrt(m) [sqrt(kg)] (nEntries): m_eff of a wall contact, eq. 2.10
   std::vector<Vec3> history;           // [m] (nEntries), empty when mu == 0
+  std::vector<std::uint8_t> touched;   // (nEntries, with history) as NeighborList::touched
+  std::vector<std::int32_t> touching;  // scratch of the wall pass: the entries in contact this step
 };
 
 // The intruder's partners (Model::intruder), found through the cell grid over the cells its sphere

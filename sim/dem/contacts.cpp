@@ -49,6 +49,7 @@ double contactLoop(const Model& model, State& state, Workspace& work, int t, Vec
   const std::int32_t* partner = nl.partner.data();
   const double* sqrtMeff = nl.sqrtReducedMass.data();
   Vec3* hist = kHistory ? work.neighbors.history.data() : nullptr;
+  std::uint8_t* touched = kHistory ? work.neighbors.touched.data() : nullptr;
   const double dt = model.particleTimeStep;
   const int nS = model.nSpecies;
   const int iBegin = nl.threadBegin[t], iEnd = nl.threadBegin[t + 1];
@@ -72,7 +73,11 @@ double contactLoop(const Model& model, State& state, Workspace& work, int t, Vec
       entry[nTouch] = k;
       owner[nTouch] = i;
       nTouch += touch;
-      if (kHistory) hist[k] = double(touch) * hist[k];  // contact broken: spring released (stored either way: no branch)
+      if (kHistory) {
+        const std::uint8_t was = touched[k];
+        touched[k] = touch;
+        if (was > touch) hist[k] = {};  // contact broken: spring released (rare: the branch predicts well)
+      }
     }
   }
 
@@ -199,32 +204,47 @@ void addContactForces(const Model& model, State& state, Workspace& work) {
 
 namespace {
 
-// kMoving: the planes' offsets and velocities of this step (PlaneMotions); else fixed planes
+// kMoving: the planes' offsets and velocities of this step (PlaneMotions); else fixed planes.
+// Two passes as for the pairs: the touching entries first, without a branch, then the law.
 template <bool kMoving>
 double wallLoop(const Model& model, State& state, Workspace& work, const PlaneMotions* motion) {
-  const WallList& wl = work.walls;
+  WallList& wl = work.walls;
   const bool history = model.tangentialHistory;
   const double dt = model.particleTimeStep;
+  const Vec3* pos = state.position.data();
+  const double* rad = state.radius.data();
+  const auto gapOf = [&](int i, int p) {
+    return dot(model.planes[p].normal, pos[i]) - (kMoving ? motion->offset[p] : model.planes[p].offset);
+  };
+  const size_t nEntries = wl.particle.size();
+  if (wl.touching.size() < nEntries) wl.touching.resize(nEntries);
+  std::int32_t* touching = wl.touching.data();
+  int nTouch = 0;
+  for (size_t k = 0; k < nEntries; ++k) {
+    const bool touch = gapOf(wl.particle[k], wl.plane[k]) < rad[wl.particle[k]];
+    touching[nTouch] = static_cast<std::int32_t>(k);
+    nTouch += touch;
+    if (history) {
+      const std::uint8_t was = wl.touched[k];
+      wl.touched[k] = touch;
+      if (was > touch) wl.history[k] = {};  // contact broken: spring released
+    }
+  }
   double maxRatio = work.maxOverlapRatio;
-  for (size_t k = 0; k < wl.particle.size(); ++k) {
+  for (int c = 0; c < nTouch; ++c) {
+    const int k = touching[c];
     const int i = wl.particle[k];
     const int p = wl.plane[k];
-    const Plane& pl = model.planes[p];
-    const double ri = state.radius[i];
-    const double gap = dot(pl.normal, state.position[i]) - (kMoving ? motion->offset[p] : pl.offset);
-    Vec3 none{};
-    Vec3& xi = history ? work.walls.history[k] : none;
-    if (gap >= ri) {
-      if (history) xi = {};
-      continue;
-    }
+    const double ri = rad[i];
     // the wall is body b: infinite radius and mass (eq. 2.10), at rest in the particle frame or
     // moving with its own velocity (the contact law takes the relative velocity)
-    const Vec3 n = -pl.normal;
-    const double overlap = ri - gap;
+    const Vec3 n = -model.planes[p].normal;
+    const double overlap = ri - gapOf(i, p);
     maxRatio = std::max(maxRatio, overlap / (2 * ri));
     Vec3 vRel = state.velocity[i] + cross(ri * state.angularVelocity[i], n);
     if (kMoving) vRel -= motion->velocity[p];
+    Vec3 none{};
+    Vec3& xi = history ? wl.history[k] : none;
     const Vec3 f = contactLaw(model.wallPairs[state.species[i]], n, overlap, vRel, wl.sqrtMass[k], xi, dt, history);
     state.force[i] += f;
     work.planeForce[p] -= f;

@@ -236,10 +236,14 @@ std::vector<OldWall> collectWallHistory(const Workspace& work) {
 void restoreHistory(Workspace& work, const std::vector<OldContact>& contacts) {
   NeighborList& nl = work.neighbors;
   nl.history.assign(nl.partner.size(), Vec3{});
+  nl.touched.assign(nl.partner.size(), 0);
   for (const OldContact& c : contacts) {
     const auto begin = nl.partner.begin() + nl.start[c.owner], end = nl.partner.begin() + nl.start[c.owner + 1];
     const auto it = std::lower_bound(begin, end, c.partner);
-    if (it != end && *it == c.partner) nl.history[it - nl.partner.begin()] = c.xi;
+    if (it != end && *it == c.partner) {
+      nl.history[it - nl.partner.begin()] = c.xi;
+      nl.touched[it - nl.partner.begin()] = 1;
+    }
   }
 }
 
@@ -247,10 +251,14 @@ void restoreHistory(Workspace& work, const std::vector<OldContact>& contacts) {
 void restoreWallHistory(Workspace& work, const std::vector<OldWall>& walls) {
   WallList& wl = work.walls;
   wl.history.assign(wl.particle.size(), Vec3{});
+  wl.touched.assign(wl.particle.size(), 0);
   size_t k = 0;
   for (const OldWall& w : walls) {
     while (k < wl.particle.size() && (wl.particle[k] < w.particle || (wl.particle[k] == w.particle && wl.plane[k] < w.plane))) ++k;
-    if (k < wl.particle.size() && wl.particle[k] == w.particle && wl.plane[k] == w.plane) wl.history[k] = w.xi;
+    if (k < wl.particle.size() && wl.particle[k] == w.particle && wl.plane[k] == w.plane) {
+      wl.history[k] = w.xi;
+      wl.touched[k] = 1;
+    }
   }
 }
 
