@@ -86,6 +86,7 @@ struct Workspace {
   std::vector<std::vector<Vec3>> threadTorque;
   std::vector<ContactScratch> contactScratch;   // (nThreads)
   std::vector<Vec3> planeForce;                 // [N] force of the particles on each plane, last pass
+  std::vector<Vec3> threadPlaneForce;           // per-thread plane forces of the wall pass (nThreads x rows)
   PlaneMotions planeMotion;                     // moving planes only (Model::movingPlanes): this step's
   double speedLimit = 0;                        // [m/s] checkState's energy blow-up bound, set by prepareWorkspace
   bool forcesValid = false;                     // velocity Verlet: force holds F(t)

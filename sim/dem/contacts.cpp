@@ -205,9 +205,12 @@ void addContactForces(const Model& model, State& state, Workspace& work) {
 namespace {
 
 // kMoving: the planes' offsets and velocities of this step (PlaneMotions); else fixed planes.
-// Two passes as for the pairs: the touching entries first, without a branch, then the law.
+// Entries [begin, end) of the wall list, a whole number of particles; their forces on the planes
+// go to planeForce. Two passes as for the pairs: the touching entries first, without a branch,
+// then the law.
 template <bool kMoving>
-double wallLoop(const Model& model, State& state, Workspace& work, const PlaneMotions* motion) {
+double wallLoop(const Model& model, State& state, Workspace& work, const PlaneMotions* motion, size_t begin, size_t end,
+                Vec3* planeForce) {
   WallList& wl = work.walls;
   const bool history = model.tangentialHistory;
   const double dt = model.particleTimeStep;
@@ -216,11 +219,9 @@ double wallLoop(const Model& model, State& state, Workspace& work, const PlaneMo
   const auto gapOf = [&](int i, int p) {
     return dot(model.planes[p].normal, pos[i]) - (kMoving ? motion->offset[p] : model.planes[p].offset);
   };
-  const size_t nEntries = wl.particle.size();
-  if (wl.touching.size() < nEntries) wl.touching.resize(nEntries);
-  std::int32_t* touching = wl.touching.data();
+  std::int32_t* touching = wl.touching.data() + begin;
   int nTouch = 0;
-  for (size_t k = 0; k < nEntries; ++k) {
+  for (size_t k = begin; k < end; ++k) {
     const bool touch = gapOf(wl.particle[k], wl.plane[k]) < rad[wl.particle[k]];
     touching[nTouch] = static_cast<std::int32_t>(k);
     nTouch += touch;
@@ -230,7 +231,7 @@ double wallLoop(const Model& model, State& state, Workspace& work, const PlaneMo
       if (was > touch) wl.history[k] = {};  // contact broken: spring released
     }
   }
-  double maxRatio = work.maxOverlapRatio;
+  double maxRatio = 0;
   for (int c = 0; c < nTouch; ++c) {
     const int k = touching[c];
     const int i = wl.particle[k];
@@ -247,7 +248,7 @@ double wallLoop(const Model& model, State& state, Workspace& work, const PlaneMo
     Vec3& xi = history ? wl.history[k] : none;
     const Vec3 f = contactLaw(model.wallPairs[state.species[i]], n, overlap, vRel, wl.sqrtMass[k], xi, dt, history);
     state.force[i] += f;
-    work.planeForce[p] -= f;
+    planeForce[p] -= f;
     if (history) state.torque[i] += ri * cross(n, f);
   }
   return maxRatio;
@@ -256,13 +257,45 @@ double wallLoop(const Model& model, State& state, Workspace& work, const PlaneMo
 }  // namespace
 
 void addWallForces(const Model& model, State& state, Workspace& work) {
-  work.planeForce.assign(model.planes.size(), Vec3{});
+  const size_t nPlanes = model.planes.size(), nEntries = work.walls.particle.size();
+  work.planeForce.assign(nPlanes, Vec3{});
+  if (work.walls.touching.size() < nEntries) work.walls.touching.resize(nEntries);
+  const PlaneMotions* motion = nullptr;
   if (model.movingPlanes) {
     planeMotionsAt(model, state.time, work.planeMotion);  // once per step, not per contact
-    work.maxOverlapRatio = wallLoop<true>(model, state, work, &work.planeMotion);
-  } else {
-    work.maxOverlapRatio = wallLoop<false>(model, state, work, nullptr);
+    motion = &work.planeMotion;
   }
+  const auto loop = [&](size_t begin, size_t end, Vec3* planeForce) {
+    return model.movingPlanes ? wallLoop<true>(model, state, work, motion, begin, end, planeForce)
+                              : wallLoop<false>(model, state, work, motion, begin, end, planeForce);
+  };
+  // a short list is not worth waking the other threads for
+  const int nThreads = nEntries >= 2048 ? work.nThreads : 1;
+  double maxRatio = 0;
+  if (nThreads == 1) {
+    maxRatio = loop(0, nEntries, work.planeForce.data());
+  } else {
+    // each thread takes a run of whole particles (the list is sorted by particle), so no two
+    // threads touch one particle; the plane forces are summed in thread order (reproducible)
+    const size_t row = (nPlanes + 7) / 8 * 8;  // rows of whole cache lines: no false sharing
+    work.threadPlaneForce.assign(row * nThreads, Vec3{});
+    std::vector<double> ratio(nThreads, 0.0);
+    const std::int32_t* particle = work.walls.particle.data();
+#pragma omp parallel num_threads(nThreads)
+    {
+      const int t = omp_get_thread_num();
+      const auto boundary = [&](int s) {
+        size_t k = nEntries * s / nThreads;
+        while (k > 0 && k < nEntries && particle[k] == particle[k - 1]) ++k;
+        return k;
+      };
+      ratio[t] = loop(boundary(t), boundary(t + 1), work.threadPlaneForce.data() + row * t);
+    }
+    for (int t = 0; t < nThreads; ++t)
+      for (size_t p = 0; p < nPlanes; ++p) work.planeForce[p] += work.threadPlaneForce[row * t + p];
+    maxRatio = *std::max_element(ratio.begin(), ratio.end());
+  }
+  work.maxOverlapRatio = std::max(work.maxOverlapRatio, maxRatio);
 }
 
 }  // namespace vibrobed::sim

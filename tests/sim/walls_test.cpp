@@ -2,8 +2,11 @@
 // open faces.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
+#include "sim/dem/forces.h"
 #include "support/fixture.h"
 
 using namespace vibrobed;
@@ -86,4 +89,66 @@ restitution_normal = 0.5
   std::printf("sphere on the inclined plane: rolled to x = %.4g m, gap to the plane %.4g m (radius 5e-4)\n", x.x, gap);
   EXPECT_NEAR(gap, 5e-4, 1e-5);  // resting on the plane, not on the floor below it
   EXPECT_GT(x.x, 0.009);  // z >= 0.002 - 0.1 x descends towards x+: slid down to that wall
+}
+
+TEST(Walls, TwoThreadWallPassMatchesOneThread) {
+  // a one-layer-deep box: every particle is at the front or back wall, so the wall list is long
+  // enough to be split over the threads. Each particle's wall force is summed by one thread in list
+  // order: bit-identical to one thread; the plane forces differ only by the order of their sums.
+  sim::Compiled c = test::compileInline(R"(
+[box]
+size = [4e-3, 0.12e-3, 18e-3]
+[[species]]
+name = "glass"
+density = 2525
+radius = 55e-6
+count = 4400
+[contact]
+friction = 0.3
+[vibration]
+frequency = 55
+amplitude = 0.9e-3
+)");
+  // every particle pressed slightly into the front or the back wall, sliding along it
+  sim::State s1 = c.state;
+  const double depth = c.model.box.size.y;
+  for (int i = 0; i < s1.nParticles; ++i) {
+    const double r = s1.radius[i];
+    s1.position[i].y = i % 3 ? r - 1e-6 : depth - r + 1e-6;
+    s1.velocity[i] = {1e-3 * std::sin(i), 1e-4 * std::cos(i), 1e-3 * std::cos(0.7 * i)};
+    s1.angularVelocity[i] = {10.0 * std::cos(1.3 * i), 0, 10.0 * std::sin(0.3 * i)};
+  }
+  sim::State s2 = s1;
+  sim::Workspace one, two;
+  sim::prepareWorkspace(c.model, s1, one, 1);
+  sim::prepareWorkspace(c.model, s2, two, 2);
+  ASSERT_EQ(two.nThreads, 2);
+  ASSERT_GE(two.walls.particle.size(), 4096u);
+  for (int pass = 0; pass < 2; ++pass) {  // the second pass turns the springs the first one made
+    for (sim::State* s : {&s1, &s2}) {
+      std::fill(s->force.begin(), s->force.end(), sim::Vec3{});
+      std::fill(s->torque.begin(), s->torque.end(), sim::Vec3{});
+    }
+    one.maxOverlapRatio = two.maxOverlapRatio = 0;
+    sim::addWallForces(c.model, s1, one);
+    sim::addWallForces(c.model, s2, two);
+  }
+  int differ = 0, touching = 0;
+  for (int i = 0; i < s1.nParticles; ++i) {
+    differ += s1.force[i].x != s2.force[i].x || s1.force[i].y != s2.force[i].y || s1.force[i].z != s2.force[i].z ||
+              s1.torque[i].x != s2.torque[i].x || s1.torque[i].y != s2.torque[i].y || s1.torque[i].z != s2.torque[i].z;
+    touching += sim::norm2(s1.force[i]) > 0;
+  }
+  double planeDiff = 0, planeMax = 0;
+  for (size_t p = 0; p < one.planeForce.size(); ++p) {
+    planeDiff = std::max(planeDiff, sim::norm(one.planeForce[p] - two.planeForce[p]));
+    planeMax = std::max(planeMax, sim::norm(one.planeForce[p]));
+  }
+  std::printf("wall pass: %zu entries, %d particles touching a wall, %d differ between 1 and 2 threads; "
+              "plane forces up to %.4g N, largest difference %.3g N; max overlap %.4g / %.4g d\n",
+              two.walls.particle.size(), touching, differ, planeMax, planeDiff, one.maxOverlapRatio, two.maxOverlapRatio);
+  EXPECT_GT(touching, 1000);
+  EXPECT_EQ(differ, 0);
+  EXPECT_LE(planeDiff, 1e-12 * planeMax);
+  EXPECT_EQ(one.maxOverlapRatio, two.maxOverlapRatio);
 }
