@@ -163,7 +163,8 @@ void addContactForces(const Model& model, State& state, Workspace& work) {
     work.threadTorque.assign(nThreads, {});
   }
   if (static_cast<int>(work.contactScratch.size()) != nThreads) work.contactScratch.assign(nThreads, {});
-  std::vector<double> ratio(nThreads, 0.0);
+  std::vector<double>& ratio = work.threadRatio;
+  ratio.assign(nThreads, 0.0);  // no allocation after the first step
   bool onePair = true;
   for (const PairParameters& p : model.pairs) onePair = onePair && samePairParameters(p, model.pairs[0]);
 #pragma omp parallel num_threads(nThreads)
@@ -279,7 +280,8 @@ void addWallForces(const Model& model, State& state, Workspace& work) {
     // threads touch one particle; the plane forces are summed in thread order (reproducible)
     const size_t row = (nPlanes + 7) / 8 * 8;  // rows of whole cache lines: no false sharing
     work.threadPlaneForce.assign(row * nThreads, Vec3{});
-    std::vector<double> ratio(nThreads, 0.0);
+    std::vector<double>& ratio = work.threadRatio;
+    ratio.assign(nThreads, 0.0);
     const std::int32_t* particle = work.walls.particle.data();
 #pragma omp parallel num_threads(nThreads)
     {
