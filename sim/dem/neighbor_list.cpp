@@ -122,9 +122,13 @@ void buildPairs(const Model& model, const State& state, Workspace& work) {
   const CellGrid& g = work.cells;
   const int n = state.nParticles;
   const int nThreads = work.nThreads;
-  std::vector<std::vector<std::int32_t>> threadPartners(nThreads);
-  std::vector<std::vector<std::int32_t>> threadCounts(nThreads);
-  std::vector<int> chunkBegin(nThreads + 1);
+  // per-thread scratch kept in the workspace: a rebuild allocates only when the lists grow
+  std::vector<std::vector<std::int32_t>>& threadPartners = work.buildPartners;
+  std::vector<std::vector<std::int32_t>>& threadCounts = work.buildCounts;
+  threadPartners.resize(nThreads);
+  threadCounts.resize(nThreads);
+  std::vector<int>& chunkBegin = work.buildChunks;
+  chunkBegin.resize(nThreads + 1);
   for (int t = 0; t <= nThreads; ++t) chunkBegin[t] = static_cast<int>(static_cast<long long>(n) * t / nThreads);
   const double skin = model.neighborSkin;
   const int intruder = work.intruder.index;  // in its own list, never in this one
