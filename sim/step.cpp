@@ -16,6 +16,7 @@
 #include <cstring>
 
 #include "sim/check.h"
+#include "sim/dem/contacts_wide.h"
 #include "sim/coupling/drag.h"
 #include "sim/coupling/void_fraction.h"
 #include "sim/dem/forces.h"
@@ -63,7 +64,7 @@ void computeForces(const Model& model, State& state, Workspace& work, Clock::tim
 }  // namespace
 
 void prepareWorkspace(const Model& model, State& state, Workspace& work, int nThreads) {
-  work = Workspace{};
+  { Workspace fresh; std::swap(work, fresh); }  // a clean workspace (the old buffers go with fresh)
   // small systems gain nothing from threads (fork/join costs more than the work)
   work.nThreads = std::max(1, std::min(nThreads, state.nParticles / kParticlesPerThread));
   // a speed no run reaches: 100 x (fastest initial particle + plate speed + free fall over the box)
@@ -74,6 +75,7 @@ void prepareWorkspace(const Model& model, State& state, Workspace& work, int nTh
   work.speedLimit = 100.0 * (v0 + vPlate + std::sqrt(2 * norm(model.gravity) * model.box.size.z) + 1e-3);
   work.intruder.index = findIntruder(model, state);
   updateNeighborList(model, state, work, true);
+  work.wideContacts = wideContactsAvailable();
 }
 
 void step(const Model& model, State& state, Workspace& work) {

@@ -93,6 +93,7 @@ struct Workspace {
   PlaneMotions planeMotion;                     // moving planes only (Model::movingPlanes): this step's
   double speedLimit = 0;                        // [m/s] checkState's energy blow-up bound, set by prepareWorkspace
   bool forcesValid = false;                     // velocity Verlet: force holds F(t)
+  bool wideContacts = false;                    // pair pass 2 in AVX-512 lanes (sim/dem/contacts_wide.h), set by prepareWorkspace
   double maxOverlapRatio = 0;                   // max delta / d of the last contact pass [-]
   double peakOverlapRatio = 0;                  // max delta / d since the last checkState in step() [-]
   Profile profile;

@@ -1,14 +1,26 @@
 // Particle-particle contacts (thesis eqs. 2.2-2.9) and wall contacts (eq. 2.10), one contact law.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include <omp.h>
 
 #include "sim/dem/contact_law.h"
+#include "sim/dem/contacts_wide.h"
 #include "sim/dem/forces.h"
 #include "sim/particle_frame.h"
 
 namespace vibrobed::sim {
+
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "the AVX-512 pass reads Vec3 arrays as rows of three doubles");
+
+bool wideContactsAvailable() {
+  const char* simd = std::getenv("VIBROBED_SIMD");  // "sse2": keep the two-lane pass (A/B runs)
+  if (simd && std::string(simd) == "sse2") return false;
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+}
 
 void clearForcesAddBody(const Model& model, State& state, const Workspace& work) {
   const BoxMotion frame = particleFrameAt(model, state.time);
@@ -79,6 +91,28 @@ double contactLoop(const Model& model, State& state, Workspace& work, int t, Vec
         if (was > touch) hist[k] = {};  // contact broken: spring released (rare: the branch predicts well)
       }
     }
+  }
+
+  if (work.wideContacts) {  // pass 2 eight contacts at a time, bit-identical (sim/dem/contacts_wide.h)
+    PairPassArrays a;
+    a.position = reinterpret_cast<const double*>(pos);
+    a.velocity = reinterpret_cast<const double*>(vel);
+    a.angularVelocity = reinterpret_cast<const double*>(omega);
+    a.radius = rad;
+    a.species = sp;
+    a.partner = partner;
+    a.sqrtReducedMass = sqrtMeff;
+    a.history = kHistory ? reinterpret_cast<double*>(hist) : nullptr;
+    a.entry = entry;
+    a.owner = owner;
+    a.nTouch = nTouch;
+    a.dt = dt;
+    a.nSpecies = nS;
+    a.pairs = model.pairs.data();
+    a.onePair = kOnePair;
+    a.force = reinterpret_cast<double*>(force);
+    a.torque = reinterpret_cast<double*>(torque);
+    return pairPassAvx512(a);
   }
 
   // pass 2: the contact law, two contacts at a time (sim/dem/contact_law.h); the forces are then

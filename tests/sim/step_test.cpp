@@ -4,6 +4,7 @@
 
 #include <cstdio>
 
+#include "sim/dem/contacts_wide.h"
 #include "sim/dem/neighbor_list.h"
 #include "support/fixture.h"
 
@@ -47,6 +48,30 @@ TEST(Step, DeterministicForFixedThreadCount) {
     }
     std::printf("determinism, %d thread(s) asked, %d used: hash %016llx / %016llx\n", threads, used, hash[0], hash[1]);
     EXPECT_EQ(used, threads);
+    EXPECT_EQ(hash[0], hash[1]);
+  }
+}
+
+TEST(Step, WidePairPassMatchesTwoLanePassBitForBit) {
+  // the AVX-512 pair pass (sim/dem/contacts_wide.h) against the two-lane pass: the same vibrated,
+  // polydisperse two-species bed (per-pair parameters, tangential history) for 1,000 steps
+  const bool wide = sim::wideContactsAvailable();
+  for (int threads : {1, 2}) {
+    unsigned long long hash[2];
+    int contacts = 0;
+    for (int run = 0; run < 2; ++run) {
+      sim::Compiled c = test::compileInline(kBed);
+      sim::Workspace work;
+      sim::prepareWorkspace(c.model, c.state, work, threads);
+      EXPECT_EQ(work.wideContacts, wide);
+      work.wideContacts = run == 0 && wide;
+      for (int k = 0; k < 1000; ++k) sim::step(c.model, c.state, work);
+      hash[run] = sim::stateHash(c.state);
+      contacts = 0;
+      for (const sim::ContactScratch& cs : work.contactScratch) contacts += static_cast<int>(cs.entry.size());
+    }
+    std::printf("pair pass, %d thread(s): %s hash %016llx, two-lane hash %016llx (%d list entries scanned)\n",
+                threads, wide ? "AVX-512" : "AVX-512 not on this CPU; two-lane again:", hash[0], hash[1], contacts);
     EXPECT_EQ(hash[0], hash[1]);
   }
 }

@@ -1,0 +1,139 @@
+// The AVX-512 pair pass (sim/dem/contacts_wide.h): pass 2 of sim/dem/contacts.cpp, eight contacts
+// at a time. Compiled with -mavx512f -mavx512dq -ffp-contract=off (sim/CMakeLists.txt), called only
+// when the CPU has both. Everything it calls is inlined into the flattened kernel, and the lane
+// types (lanes8 in contact_law.h) exist only here, so no AVX-512 code reaches a shared symbol.
+#include <immintrin.h>
+
+#include <algorithm>
+
+#include "sim/dem/contact_law.h"
+#include "sim/dem/contacts_wide.h"
+
+namespace vibrobed::sim {
+
+namespace {
+
+using lanes8::V3;
+using lanes8::Vd;
+
+constexpr int kLanes = 8;
+
+// component c of the (x, y, z) rows idx3 / 3 of base
+inline Vd gather(const double* base, __m256i idx3, int c) { return Vd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, idx3, base + c, 8)); }
+inline V3 gather3(const double* base, __m256i idx3) { return {gather(base, idx3, 0), gather(base, idx3, 1), gather(base, idx3, 2)}; }
+inline Vd gather1(const double* base, __m256i idx) { return Vd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, idx, base, 8)); }
+inline __m256i times3(__m256i v) { return _mm256_add_epi32(v, _mm256_add_epi32(v, v)); }
+
+template <bool kHistory, bool kOnePair>
+__attribute__((flatten)) double pass(const PairPassArrays& a) {
+  const double* pos = a.position;
+  const double* vel = a.velocity;
+  const double* omega = a.angularVelocity;
+  const double* rad = a.radius;
+  double* hist = a.history;
+  const int nTouch = a.nTouch;
+  const auto broadcast = [](const PairParameters& p) {
+    return LawParameters<Vd>{Vd{} + p.normalStiffness,  Vd{} + p.tangentialStiffness, Vd{} + p.normalDamping,
+                             Vd{} + p.tangentialDamping, Vd{} + p.friction,
+                             Vd{} + p.negativeTangentialCompliance};
+  };
+  const LawParameters<Vd> onePair = broadcast(a.pairs[0]);
+  Vd maxOverlap = Vd{} + 0.0, maxDiameter = Vd{} + 1.0;
+  int i = -1;
+  double fi[3] = {0, 0, 0}, ti[3] = {0, 0, 0};
+  alignas(64) std::int32_t laneI[kLanes], laneJ[kLanes], laneK[kLanes];
+  alignas(64) double fx[kLanes], fy[kLanes], fz[kLanes], ax[kLanes], ay[kLanes], az[kLanes];
+  alignas(64) double hx[kLanes], hy[kLanes], hz[kLanes], riL[kLanes], rjL[kLanes];
+  for (int c = 0; c < nTouch; c += kLanes) {
+    const int nLanes = std::min(kLanes, nTouch - c);
+    for (int l = 0; l < kLanes; ++l) {  // a short last group repeats its last contact
+      const int cl = c + std::min(l, nLanes - 1);
+      laneI[l] = a.owner[cl];
+      laneK[l] = a.entry[cl];
+      laneJ[l] = a.partner[laneK[l]];
+    }
+    const __m256i iIdx = _mm256_load_si256(reinterpret_cast<const __m256i*>(laneI));
+    const __m256i jIdx = _mm256_load_si256(reinterpret_cast<const __m256i*>(laneJ));
+    const __m256i kIdx = _mm256_load_si256(reinterpret_cast<const __m256i*>(laneK));
+    const __m256i i3 = times3(iIdx), j3 = times3(jIdx);
+    // the same operations as the two-lane pass, in the same order
+    const V3 d = gather3(pos, j3) - gather3(pos, i3);
+    const Vd ri = gather1(rad, iIdx), rj = gather1(rad, jIdx);
+    const Vd sum = ri + rj;
+    const Vd dist = squareRoot(norm2(d));
+    const V3 n = (1.0 / dist) * d;  // eq. 2.3
+    const Vd overlap = sum - dist;
+    const Vd diameter = 2.0 * select(rj < ri, rj, ri);
+    const auto larger = overlap * maxDiameter > maxOverlap * diameter;
+    maxOverlap = select(larger, overlap, maxOverlap);
+    maxDiameter = select(larger, diameter, maxDiameter);
+    const V3 vRel = gather3(vel, i3) - gather3(vel, j3) + cross(ri * gather3(omega, i3) + rj * gather3(omega, j3), n);
+    LawParameters<Vd> p = onePair;
+    if (!kOnePair) {
+      double q[6][kLanes];
+      for (int l = 0; l < kLanes; ++l) {
+        const PairParameters& pl = a.pairs[a.species[laneI[l]] * a.nSpecies + a.species[laneJ[l]]];
+        q[0][l] = pl.normalStiffness, q[1][l] = pl.tangentialStiffness, q[2][l] = pl.normalDamping;
+        q[3][l] = pl.tangentialDamping, q[4][l] = pl.friction, q[5][l] = pl.negativeTangentialCompliance;
+      }
+      Vd* field[6] = {&p.kn, &p.kt, &p.cn, &p.ct, &p.mu, &p.negInvKt};
+      for (int f = 0; f < 6; ++f) *field[f] = Vd(_mm512_loadu_pd(q[f]));
+    }
+    const Vd sqrtM = gather1(a.sqrtReducedMass, kIdx);
+    V3 xi{};
+    if (kHistory) {
+      const __m256i k3 = times3(kIdx);
+      xi = gather3(hist, k3);
+    }
+    const V3 f = contactLawT<kHistory>(p, n, overlap, vRel, sqrtM, xi, a.dt);
+    const V3 arm = cross(n, f);
+    _mm512_store_pd(fx, __m512d(f.x));
+    _mm512_store_pd(fy, __m512d(f.y));
+    _mm512_store_pd(fz, __m512d(f.z));
+    if (kHistory) {
+      _mm512_store_pd(ax, __m512d(arm.x));
+      _mm512_store_pd(ay, __m512d(arm.y));
+      _mm512_store_pd(az, __m512d(arm.z));
+      _mm512_store_pd(hx, __m512d(xi.x));
+      _mm512_store_pd(hy, __m512d(xi.y));
+      _mm512_store_pd(hz, __m512d(xi.z));
+      _mm512_store_pd(riL, __m512d(ri));
+      _mm512_store_pd(rjL, __m512d(rj));
+    }
+    // the forces, contact by contact in list order (as the two-lane pass sums them)
+    for (int l = 0; l < nLanes; ++l) {
+      const int il = laneI[l], jl = laneJ[l];
+      if (il != i) {
+        if (i >= 0)
+          for (int e = 0; e < 3; ++e) a.force[3 * i + e] += fi[e], a.torque[3 * i + e] += ti[e];
+        i = il;
+        fi[0] = fi[1] = fi[2] = 0;
+        ti[0] = ti[1] = ti[2] = 0;
+      }
+      fi[0] += fx[l], fi[1] += fy[l], fi[2] += fz[l];
+      double* fj = a.force + 3 * jl;
+      fj[0] -= fx[l], fj[1] -= fy[l], fj[2] -= fz[l];
+      if (kHistory) {
+        double* h = hist + 3 * laneK[l];
+        h[0] = hx[l], h[1] = hy[l], h[2] = hz[l];
+        ti[0] += riL[l] * ax[l], ti[1] += riL[l] * ay[l], ti[2] += riL[l] * az[l];
+        double* tj = a.torque + 3 * jl;
+        tj[0] += rjL[l] * ax[l], tj[1] += rjL[l] * ay[l], tj[2] += rjL[l] * az[l];
+      }
+    }
+  }
+  if (i >= 0)
+    for (int e = 0; e < 3; ++e) a.force[3 * i + e] += fi[e], a.torque[3 * i + e] += ti[e];
+  double best = 0;
+  for (int l = 0; l < kLanes; ++l) best = std::max(best, maxOverlap[l] / maxDiameter[l]);
+  return best;
+}
+
+}  // namespace
+
+double pairPassAvx512(const PairPassArrays& a) {
+  if (a.history) return a.onePair ? pass<true, true>(a) : pass<true, false>(a);
+  return a.onePair ? pass<false, true>(a) : pass<false, false>(a);
+}
+
+}  // namespace vibrobed::sim

@@ -1,0 +1,41 @@
+// The pair contact law eight contacts at a time in AVX-512 lanes (sim/dem/contacts_avx512.cpp),
+// chosen at run time when the CPU has AVX-512F and DQ. It applies the one law of
+// sim/dem/contact_law.h with the same IEEE operations in the same order as the two-lane pass of
+// sim/dem/contacts.cpp (no fused multiply-add), and sums the forces contact by contact in list
+// order, so the forces are bit-identical to the two-lane pass.
+//
+// The interface is raw arrays: the AVX-512 translation unit uses no inline function shared with
+// the rest of the library (the linker could otherwise keep its AVX-512 copy for everyone).
+#pragma once
+#include <cstdint>
+
+#include "sim/model.h"
+
+namespace vibrobed::sim {
+
+struct PairPassArrays {
+  const double* position;         // (x, y, z) per particle
+  const double* velocity;
+  const double* angularVelocity;
+  const double* radius;
+  const std::int32_t* species;
+  const std::int32_t* partner;     // neighbor list: partner j of entry k
+  const double* sqrtReducedMass;   // per entry
+  double* history;                 // (x, y, z) per entry; null without tangential history
+  const std::int32_t* entry;       // the touching entries of pass 1, ascending
+  const std::int32_t* owner;       // their owners i
+  int nTouch = 0;
+  double dt = 0;
+  int nSpecies = 1;
+  const PairParameters* pairs;     // nSpecies x nSpecies
+  bool onePair = false;            // every species pair has the same parameters
+  double* force;                   // (x, y, z) per particle, accumulated
+  double* torque;
+};
+
+// true when this CPU runs the AVX-512 pass and VIBROBED_SIMD is not "sse2"
+bool wideContactsAvailable();
+// the AVX-512 pass; returns the largest overlap / d of the contacts
+double pairPassAvx512(const PairPassArrays& a);
+
+}  // namespace vibrobed::sim
