@@ -21,6 +21,20 @@ constexpr int kLanes = 8;
 // component c of the (x, y, z) rows idx3 / 3 of base
 inline Vd gather(const double* base, __m256i idx3, int c) { return Vd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, idx3, base + c, 8)); }
 inline V3 gather3(const double* base, __m256i idx3) { return {gather(base, idx3, 0), gather(base, idx3, 1), gather(base, idx3, 2)}; }
+// the (x, y, z) rows r[0..7] of base as three vectors: eight masked row loads and a transpose,
+// cheaper than three hardware gathers (masked loads read only the three doubles of each row)
+inline V3 rows3(const double* base, const std::int32_t* r) {
+  // rows a and b in the lower and upper halves of one vector (lanes 0-2 and 4-6)
+  const auto pair = [&](int a, int b) {
+    const __m512d lower = _mm512_maskz_loadu_pd(0x07, base + 3 * static_cast<long>(r[a]));
+    return _mm512_mask_loadu_pd(lower, 0x70, base + 3 * static_cast<long>(r[b]) - 4);
+  };
+  const __m512d z0 = pair(0, 4), z1 = pair(1, 5), z2 = pair(2, 6), z3 = pair(3, 7);
+  const __m512d t0 = _mm512_maskz_unpacklo_pd(0xFF, z0, z1), t1 = _mm512_maskz_unpackhi_pd(0xFF, z0, z1);  // x0 x1 z0 z1 | x4 x5 z4 z5 ; y..
+  const __m512d t2 = _mm512_maskz_unpacklo_pd(0xFF, z2, z3), t3 = _mm512_maskz_unpackhi_pd(0xFF, z2, z3);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  return {Vd(_mm512_permutex2var_pd(t0, lo, t2)), Vd(_mm512_permutex2var_pd(t1, lo, t3)), Vd(_mm512_permutex2var_pd(t0, hi, t2))};
+}
 inline Vd gather1(const double* base, __m256i idx) { return Vd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, idx, base, 8)); }
 inline __m256i times3(__m256i v) { return _mm256_add_epi32(v, _mm256_add_epi32(v, v)); }
 
@@ -55,9 +69,8 @@ __attribute__((flatten)) double pass(const PairPassArrays& a) {
     const __m256i iIdx = _mm256_load_si256(reinterpret_cast<const __m256i*>(laneI));
     const __m256i jIdx = _mm256_load_si256(reinterpret_cast<const __m256i*>(laneJ));
     const __m256i kIdx = _mm256_load_si256(reinterpret_cast<const __m256i*>(laneK));
-    const __m256i i3 = times3(iIdx), j3 = times3(jIdx);
     // the same operations as the two-lane pass, in the same order
-    const V3 d = gather3(pos, j3) - gather3(pos, i3);
+    const V3 d = rows3(pos, laneJ) - rows3(pos, laneI);
     const Vd ri = gather1(rad, iIdx), rj = gather1(rad, jIdx);
     const Vd sum = ri + rj;
     const Vd dist = squareRoot(norm2(d));
@@ -67,7 +80,7 @@ __attribute__((flatten)) double pass(const PairPassArrays& a) {
     const auto larger = overlap * maxDiameter > maxOverlap * diameter;
     maxOverlap = select(larger, overlap, maxOverlap);
     maxDiameter = select(larger, diameter, maxDiameter);
-    const V3 vRel = gather3(vel, i3) - gather3(vel, j3) + cross(ri * gather3(omega, i3) + rj * gather3(omega, j3), n);
+    const V3 vRel = rows3(vel, laneI) - rows3(vel, laneJ) + cross(ri * rows3(omega, laneI) + rj * rows3(omega, laneJ), n);
     LawParameters<Vd> p = onePair;
     if (!kOnePair) {
       double q[6][kLanes];
@@ -82,8 +95,7 @@ __attribute__((flatten)) double pass(const PairPassArrays& a) {
     const Vd sqrtM = gather1(a.sqrtReducedMass, kIdx);
     V3 xi{};
     if (kHistory) {
-      const __m256i k3 = times3(kIdx);
-      xi = gather3(hist, k3);
+      xi = rows3(hist, laneK);
     }
     const V3 f = contactLawT<kHistory>(p, n, overlap, vRel, sqrtM, xi, a.dt);
     const V3 arm = cross(n, f);
