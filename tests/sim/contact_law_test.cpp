@@ -58,10 +58,11 @@ TEST(ContactLaw, C1HeadOnRestitutionVerletKN50) {
 }
 
 TEST(ContactLaw, C2ObliqueSticking) {
-  // small tangential velocity and large mu: the tangential spring never slides. The tangential
-  // force does not vanish when the normal contact ends (it is -eta_t v_t there), so where inside a
-  // step the contact ends shifts v_t by up to ~2 gamma_t dt e_t v_t: an O(dt) error, ~4 % at K_N = 10
-  // for e_t = 0.33. VALIDATION.md C2 asks 2e-3 at K_N = 10; we print it and assert convergence.
+  // small tangential velocity and large mu: the tangential spring never slides. e_t = 0.33 makes the
+  // tangential spring-dashpot strongly damped, and the first-order scheme (eqs. 2.15-2.17) treats
+  // the dashpot explicitly: over the ten steps of a contact that is an O(dt) error of ~0.08 at
+  // K_N = 10 (docs/validation.md, C2: no step rule tried reaches 2e-3 there; Crank-Nicolson damping
+  // leaves 5.5e-3). VALIDATION.md C2 asks 2e-3 at K_N = 10; we print it and assert convergence.
   // (For the pair, friction also turns the line of centres a little during the contact; the -e_t
   // result assumes a fixed normal, which leaves ~2e-3 at large K_N.)
   for (bool wall : {false, true}) {
