@@ -155,9 +155,12 @@ void buildPairs(const Model& model, const State& state, Workspace& work) {
           const int row = (z * g.ny + y) * g.nx;
           const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, g.nx - 1);
           for (int cell = row + x0; cell <= row + x1; ++cell) {
-            // a cell's items are ascending: start past i (partners j > i only)
+            // a cell's items are ascending: start past i (partners j > i only). Between re-sorts most
+            // cells lie wholly below or above i, which the ends tell without a search
+            const std::int32_t* begin = g.items.data() + g.cellStart[cell];
             const std::int32_t* end = g.items.data() + g.cellStart[cell + 1];
-            for (const std::int32_t* it = std::upper_bound(g.items.data() + g.cellStart[cell], end, i); it != end; ++it) {
+            if (begin == end || end[-1] <= i) continue;
+            for (const std::int32_t* it = *begin > i ? begin : std::upper_bound(begin, end, i); it != end; ++it) {
               const int j = *it;
               if ((fixedI && state.invMass[j] == 0) || j == intruder) continue;  // two glued particles never interact
               const double cut = ri + state.radius[j] + skin;
