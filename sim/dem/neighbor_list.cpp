@@ -137,15 +137,21 @@ void buildPairs(const Model& model, const State& state, Workspace& work) {
     const int t = omp_get_thread_num();
     std::vector<std::int32_t>& out = threadPartners[t];
     std::vector<std::int32_t>& counts = threadCounts[t];
-    out.clear();
     counts.assign(chunkBegin[t + 1] - chunkBegin[t], 0);
+    // the partners are appended without a branch on the distance test (a candidate is written and
+    // kept only if it qualifies); out is kept large enough for every candidate of a cell
+    size_t used = 0;
+    std::int32_t* dst = out.data();
+    const double* invMass = state.invMass.data();
+    const double* radius = state.radius.data();
+    const Vec3* position = state.position.data();
     for (int i = chunkBegin[t]; i < chunkBegin[t + 1]; ++i) {
       const int c = g.cellOf[i];
       const int cx = c % g.nx, cy = (c / g.nx) % g.ny, cz = c / (g.nx * g.ny);
-      const Vec3 pi = state.position[i];
-      const double ri = state.radius[i];
-      const bool fixedI = state.invMass[i] == 0;
-      const size_t first = out.size();
+      const Vec3 pi = position[i];
+      const double ri = radius[i];
+      const bool fixedI = invMass[i] == 0;
+      const size_t first = used;
       for (int dz = -1; dz <= 1 && i != intruder; ++dz) {
         const int z = cz + dz;
         if (z < 0 || z >= g.nz) continue;
@@ -160,18 +166,26 @@ void buildPairs(const Model& model, const State& state, Workspace& work) {
             const std::int32_t* begin = g.items.data() + g.cellStart[cell];
             const std::int32_t* end = g.items.data() + g.cellStart[cell + 1];
             if (begin == end || end[-1] <= i) continue;
-            for (const std::int32_t* it = *begin > i ? begin : std::upper_bound(begin, end, i); it != end; ++it) {
+            const std::int32_t* it = *begin > i ? begin : std::upper_bound(begin, end, i);
+            if (out.size() < used + (end - it)) {
+              out.resize(2 * (used + (end - it)) + 1024);
+              dst = out.data();
+            }
+            for (; it != end; ++it) {
               const int j = *it;
-              if ((fixedI && state.invMass[j] == 0) || j == intruder) continue;  // two glued particles never interact
-              const double cut = ri + state.radius[j] + skin;
-              if (norm2(state.position[j] - pi) < cut * cut) out.push_back(j);
+              const double cut = ri + radius[j] + skin;
+              // two glued particles never interact; the intruder has its own list
+              const bool keep = !((fixedI & (invMass[j] == 0)) | (j == intruder)) & (norm2(position[j] - pi) < cut * cut);
+              dst[used] = j;
+              used += keep;
             }
           }
         }
       }
-      std::sort(out.begin() + first, out.end());
-      counts[i - chunkBegin[t]] = static_cast<std::int32_t>(out.size() - first);
+      std::sort(dst + first, dst + used);
+      counts[i - chunkBegin[t]] = static_cast<std::int32_t>(used - first);
     }
+    out.resize(used);
   }
   nl.start.assign(n + 1, 0);
   nl.partner.clear();
