@@ -140,8 +140,10 @@ void buildPairs(const Model& model, const State& state, Workspace& work) {
     counts.assign(chunkBegin[t + 1] - chunkBegin[t], 0);
     // the partners are appended without a branch on the distance test (a candidate is written and
     // kept only if it qualifies); out is kept large enough for every candidate of a cell
-    size_t used = 0;
+    size_t used = 0, room = out.size();
     std::int32_t* dst = out.data();
+    const std::int32_t* items = g.items.data();
+    const std::int32_t* cellStart = g.cellStart.data();
     const double* invMass = state.invMass.data();
     const double* radius = state.radius.data();
     const Vec3* position = state.position.data();
@@ -163,13 +165,14 @@ void buildPairs(const Model& model, const State& state, Workspace& work) {
           for (int cell = row + x0; cell <= row + x1; ++cell) {
             // a cell's items are ascending: start past i (partners j > i only). Between re-sorts most
             // cells lie wholly below or above i, which the ends tell without a search
-            const std::int32_t* begin = g.items.data() + g.cellStart[cell];
-            const std::int32_t* end = g.items.data() + g.cellStart[cell + 1];
+            const std::int32_t* begin = items + cellStart[cell];
+            const std::int32_t* end = items + cellStart[cell + 1];
             if (begin == end || end[-1] <= i) continue;
             const std::int32_t* it = *begin > i ? begin : std::upper_bound(begin, end, i);
-            if (out.size() < used + (end - it)) {
+            if (room < used + (end - it)) {
               out.resize(2 * (used + (end - it)) + 1024);
               dst = out.data();
+              room = out.size();
             }
             for (; it != end; ++it) {
               const int j = *it;
