@@ -28,7 +28,6 @@ void GuiSession::load(const std::string& path, const std::vector<std::string>& o
   scenePath = path;
   model = std::move(compiled.model);
   state = std::move(compiled.state);
-  work = sim::Workspace{};
   sim::prepareWorkspace(model, state, work, threads);
   pending = sim::currentControls(model);
   pendingChanged = false;

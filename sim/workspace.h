@@ -90,6 +90,8 @@ struct Workspace {
   std::vector<double> threadRatio;              // per-thread max overlap / d of a contact or wall pass
   std::vector<std::vector<std::int32_t>> buildPartners, buildCounts;  // per-thread scratch of the pair-list build
   std::vector<int> buildChunks;                 // (nThreads + 1) owner chunks of the pair-list build
+  std::vector<std::int32_t> previousStart, previousPartner;  // the list before a rebuild without re-sort
+  std::vector<Vec3> previousHistory;            // (its springs, carried owner by owner)
   PlaneMotions planeMotion;                     // moving planes only (Model::movingPlanes): this step's
   double speedLimit = 0;                        // [m/s] checkState's energy blow-up bound, set by prepareWorkspace
   bool forcesValid = false;                     // velocity Verlet: force holds F(t)

@@ -271,6 +271,33 @@ void restoreHistory(Workspace& work, const std::vector<OldContact>& contacts) {
   }
 }
 
+// Without a re-sort the particles keep their indices, so the springs go straight from the previous
+// list (work.previous*) to the new one, owner by owner and in parallel: the same result as
+// collectHistory + restoreHistory (a spring is carried when it is not zero and its pair is still
+// listed; it is then marked touched).
+void carryHistory(Workspace& work) {
+  NeighborList& nl = work.neighbors;
+  const int n = static_cast<int>(nl.start.size()) - 1;
+  nl.history.resize(nl.partner.size());
+  nl.touched.resize(nl.partner.size());
+  const std::int32_t* oldStart = work.previousStart.data();
+  const std::int32_t* oldPartner = work.previousPartner.data();
+  const Vec3* oldHistory = work.previousHistory.data();
+#pragma omp parallel for num_threads(work.nThreads) schedule(static)
+  for (int i = 0; i < n; ++i) {
+    int o = oldStart[i];
+    const int oEnd = oldStart[i + 1];
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      const std::int32_t j = nl.partner[k];
+      while (o < oEnd && oldPartner[o] < j) ++o;
+      const bool carried = o < oEnd && oldPartner[o] == j &&
+                           (oldHistory[o].x != 0 || oldHistory[o].y != 0 || oldHistory[o].z != 0);
+      nl.history[k] = carried ? oldHistory[o] : Vec3{};
+      nl.touched[k] = carried;
+    }
+  }
+}
+
 // the same for the wall list, sorted by (particle, plane)
 void restoreWallHistory(Workspace& work, const std::vector<OldWall>& walls) {
   WallList& wl = work.walls;
@@ -329,14 +356,24 @@ bool updateNeighborList(const Model& model, State& state, Workspace& work, bool 
     }
   }
   nl.displacementFresh = false;
-  std::vector<OldContact> contacts = model.tangentialHistory ? collectHistory(work) : std::vector<OldContact>{};
+  const bool resort = model.sortEveryRebuilds > 0 && nl.builds % model.sortEveryRebuilds == 0;
+  // the pair springs: carried in place when the indices stay (no re-sort), else through a sorted copy
+  const bool inPlace = model.tangentialHistory && !resort && nl.valid &&
+                       static_cast<int>(nl.start.size()) == state.nParticles + 1 && nl.history.size() == nl.partner.size();
+  std::vector<OldContact> contacts = model.tangentialHistory && !inPlace ? collectHistory(work) : std::vector<OldContact>{};
   std::vector<OldWall> walls = model.tangentialHistory ? collectWallHistory(work) : std::vector<OldWall>{};
+  if (inPlace) {
+    std::swap(nl.start, work.previousStart);
+    std::swap(nl.partner, work.previousPartner);
+    std::swap(nl.history, work.previousHistory);
+  }
   buildCells(model, state, work);
-  if (model.sortEveryRebuilds > 0 && nl.builds % model.sortEveryRebuilds == 0) sortByCell(state, work, contacts, walls);
+  if (resort) sortByCell(state, work, contacts, walls);
   buildPairs(model, state, work);
   buildWalls(model, state, work);
   if (model.tangentialHistory) {
-    restoreHistory(work, contacts);
+    if (inPlace) carryHistory(work);
+    else restoreHistory(work, contacts);
     restoreWallHistory(work, walls);
   } else {
     nl.history.clear();
