@@ -20,67 +20,58 @@ namespace vibrobed::sim {
 
 namespace lanes {
 
-// two doubles side by side (GCC vector extension: + - * / act per lane, scalars broadcast)
-typedef double Vd __attribute__((vector_size(16)));
-typedef decltype(Vd{} > Vd{}) Vm;  // per-lane mask: all ones or all zeros
-
-struct V3 {
-  Vd x, y, z;
+// (x, y, z) of D lanes each, for D = two or eight doubles side by side (GCC vector extension:
+// + - * / act per lane, scalars broadcast)
+template <class D>
+struct V3T {
+  D x, y, z;
 };
-inline V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline V3 operator*(Vd s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }
-inline V3 operator*(double s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }
-inline V3& operator+=(V3& a, const V3& b) { return a = a + b; }
-inline V3& operator-=(V3& a, const V3& b) { return a = a - b; }
-inline Vd dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline Vd norm2(const V3& a) { return dot(a, a); }
-inline V3 cross(const V3& a, const V3& b) {
+template <class D> inline V3T<D> operator+(const V3T<D>& a, const V3T<D>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+template <class D> inline V3T<D> operator-(const V3T<D>& a, const V3T<D>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <class D> inline V3T<D> operator*(D s, const V3T<D>& a) { return {s * a.x, s * a.y, s * a.z}; }
+template <class D> inline V3T<D> operator*(double s, const V3T<D>& a) { return {s * a.x, s * a.y, s * a.z}; }
+template <class D> inline V3T<D>& operator+=(V3T<D>& a, const V3T<D>& b) { return a = a + b; }
+template <class D> inline V3T<D>& operator-=(V3T<D>& a, const V3T<D>& b) { return a = a - b; }
+template <class D> inline D dot(const V3T<D>& a, const V3T<D>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <class D> inline D norm2(const V3T<D>& a) { return dot(a, a); }
+template <class D> inline V3T<D> cross(const V3T<D>& a, const V3T<D>& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
+// two doubles side by side: SSE2, part of every x86-64 target
+typedef double Vd __attribute__((vector_size(16)));
+typedef decltype(Vd{} > Vd{}) Vm;  // per-lane mask: all ones or all zeros
+typedef V3T<Vd> V3;
+
 }  // namespace lanes
 
-// the few functions the law needs, for both number types
+#ifdef __AVX512F__
+// Eight doubles side by side, for the AVX-512 pair pass (sim/dem/contacts_avx512.cpp, the only
+// translation unit compiled with AVX-512; the eight-lane types exist only there).
+namespace lanes8 {
+typedef double Vd __attribute__((vector_size(64)));
+typedef decltype(Vd{} > Vd{}) Vm;
+typedef lanes::V3T<Vd> V3;
+}  // namespace lanes8
+#endif
+
+// the few functions the law needs, for every number type
 inline double select(bool m, double a, double b) { return m ? a : b; }
 inline Vec3 select(bool m, const Vec3& a, const Vec3& b) { return m ? a : b; }
 inline double squareRoot(double a) { return std::sqrt(a); }
 inline double magnitude(double a) { return std::fabs(a); }
 inline lanes::Vd select(lanes::Vm m, lanes::Vd a, lanes::Vd b) { return m ? a : b; }
-inline lanes::V3 select(lanes::Vm m, const lanes::V3& a, const lanes::V3& b) {
-  return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
-}
 inline lanes::Vd squareRoot(lanes::Vd a) { return lanes::Vd(_mm_sqrt_pd(__m128d(a))); }
 inline lanes::Vd magnitude(lanes::Vd a) { return lanes::Vd(_mm_andnot_pd(_mm_set1_pd(-0.0), __m128d(a))); }
-
 #ifdef __AVX512F__
-// Eight doubles side by side, for the AVX-512 pair pass (sim/dem/contacts_avx512.cpp, the only
-// translation unit compiled with AVX-512; the lane types exist only there).
-namespace lanes8 {
-typedef double Vd __attribute__((vector_size(64)));
-typedef decltype(Vd{} > Vd{}) Vm;
-struct V3 {
-  Vd x, y, z;
-};
-inline V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline V3 operator*(Vd s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }
-inline V3 operator*(double s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }
-inline V3& operator+=(V3& a, const V3& b) { return a = a + b; }
-inline V3& operator-=(V3& a, const V3& b) { return a = a - b; }
-inline Vd dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline Vd norm2(const V3& a) { return dot(a, a); }
-inline V3 cross(const V3& a, const V3& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-}  // namespace lanes8
 inline lanes8::Vd select(lanes8::Vm m, lanes8::Vd a, lanes8::Vd b) { return m ? a : b; }
-inline lanes8::V3 select(lanes8::Vm m, const lanes8::V3& a, const lanes8::V3& b) {
-  return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
-}
 inline lanes8::Vd squareRoot(lanes8::Vd a) { return lanes8::Vd(_mm512_maskz_sqrt_pd(0xFF, __m512d(a))); }
 inline lanes8::Vd magnitude(lanes8::Vd a) { return lanes8::Vd(_mm512_andnot_pd(_mm512_set1_pd(-0.0), __m512d(a))); }
 #endif
+template <class M, class D>
+inline lanes::V3T<D> select(M m, const lanes::V3T<D>& a, const lanes::V3T<D>& b) {
+  return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
+}
 
 // The parameters of one pair of species, in the number type of the law.
 template <class R>

@@ -69,7 +69,8 @@ __attribute__((flatten)) double pass(const PairPassArrays& a) {
     const __m256i iIdx = _mm256_load_si256(reinterpret_cast<const __m256i*>(laneI));
     const __m256i jIdx = _mm256_load_si256(reinterpret_cast<const __m256i*>(laneJ));
     const __m256i kIdx = _mm256_load_si256(reinterpret_cast<const __m256i*>(laneK));
-    // the same operations as the two-lane pass, in the same order
+    // the same operations as the two-lane pass, in the same order (a copy: sharing these lines as a
+    // template measured 1-5 % slower; Step.WidePairPassMatchesTwoLanePassBitForBit guards the two)
     const V3 d = rows3(pos, laneJ) - rows3(pos, laneI);
     const Vd ri = gather1(rad, iIdx), rj = gather1(rad, jIdx);
     const Vd sum = ri + rj;
