@@ -18,9 +18,6 @@ using lanes8::Vd;
 
 constexpr int kLanes = 8;
 
-// component c of the (x, y, z) rows idx3 / 3 of base
-inline Vd gather(const double* base, __m256i idx3, int c) { return Vd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, idx3, base + c, 8)); }
-inline V3 gather3(const double* base, __m256i idx3) { return {gather(base, idx3, 0), gather(base, idx3, 1), gather(base, idx3, 2)}; }
 // the (x, y, z) rows r[0..7] of base as three vectors: eight masked row loads and a transpose,
 // cheaper than three hardware gathers (masked loads read only the three doubles of each row)
 inline V3 rows3(const double* base, const std::int32_t* r) {
@@ -35,8 +32,8 @@ inline V3 rows3(const double* base, const std::int32_t* r) {
   const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
   return {Vd(_mm512_permutex2var_pd(t0, lo, t2)), Vd(_mm512_permutex2var_pd(t1, lo, t3)), Vd(_mm512_permutex2var_pd(t0, hi, t2))};
 }
+// base[idx[l]] in lane l (one hardware gather)
 inline Vd gather1(const double* base, __m256i idx) { return Vd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, idx, base, 8)); }
-inline __m256i times3(__m256i v) { return _mm256_add_epi32(v, _mm256_add_epi32(v, v)); }
 
 template <bool kHistory, bool kOnePair>
 __attribute__((flatten)) double pass(const PairPassArrays& a) {

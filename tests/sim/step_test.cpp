@@ -67,10 +67,9 @@ TEST(Step, WidePairPassMatchesTwoLanePassBitForBit) {
       work.wideContacts = run == 0 && wide;
       for (int k = 0; k < 1000; ++k) sim::step(c.model, c.state, work);
       hash[run] = sim::stateHash(c.state);
-      contacts = 0;
-      for (const sim::ContactScratch& cs : work.contactScratch) contacts += static_cast<int>(cs.entry.size());
+      contacts = static_cast<int>(work.neighbors.partner.size());
     }
-    std::printf("pair pass, %d thread(s): %s hash %016llx, two-lane hash %016llx (%d list entries scanned)\n",
+    std::printf("pair pass, %d thread(s): %s hash %016llx, two-lane hash %016llx (%d pair-list entries at the end)\n",
                 threads, wide ? "AVX-512" : "AVX-512 not on this CPU; two-lane again:", hash[0], hash[1], contacts);
     EXPECT_EQ(hash[0], hash[1]);
   }
