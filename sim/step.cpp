@@ -74,8 +74,8 @@ void prepareWorkspace(const Model& model, State& state, Workspace& work, int nTh
   const double vPlate = model.vibration.amplitude * model.vibration.omega();
   work.speedLimit = 100.0 * (v0 + vPlate + std::sqrt(2 * norm(model.gravity) * model.box.size.z) + 1e-3);
   work.intruder.index = findIntruder(model, state);
+  work.wideContacts = wideContactsAvailable();  // before the first build: the list then carries its owners
   updateNeighborList(model, state, work, true);
-  work.wideContacts = wideContactsAvailable();
 }
 
 void step(const Model& model, State& state, Workspace& work) {

@@ -20,6 +20,8 @@ struct PlaneMotions {
 struct NeighborList {
   std::vector<std::int32_t> start;    // (nParticles + 1) offsets into partner
   std::vector<std::int32_t> partner;  // (nEntries) j
+  std::vector<std::int32_t> owner;    // (nEntries) i, for the AVX-512 touching pass only (else empty)
+  std::vector<double> touchDistance2; // (nEntries) (R_i + R_j)^2 [m^2], for the same pass (else empty)
   std::vector<Vec3> history;          // tangential spring xi [m] (nEntries), empty when mu == 0
   std::vector<std::uint8_t> touched;  // (nEntries, with history) 1: touched at the last contact pass or
                                       // carries a spring over the rebuild; history != 0 only where 1

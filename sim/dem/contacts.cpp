@@ -47,7 +47,8 @@ bool samePairParameters(const PairParameters& a, const PairParameters& b) {
 // Two passes over thread t's owners. The first finds the touching entries of the list without a
 // branch on the touching test (in a packed bed about half the entries touch, in no pattern the
 // branch predictor can learn); the second applies the contact law to those only, in list order, so
-// every force sum runs in the same order as a single loop over the list would.
+// every force sum runs in the same order as a single loop over the list would. With AVX-512 both
+// passes run eight at a time (sim/dem/contacts_wide.h), pass 1 over the entries of all owners.
 // kOnePair: every pair of species has the same parameters (one species, or identical ones), so they
 // are not looked up per contact
 template <bool kHistory, bool kOnePair>
@@ -68,27 +69,42 @@ double contactLoop(const Model& model, State& state, Workspace& work, int t, Vec
 
   ContactScratch& cs = work.contactScratch[t];
   const size_t nEntries = static_cast<size_t>(nl.start[iEnd] - nl.start[iBegin]);
-  if (cs.entry.size() < nEntries) {
-    cs.entry.resize(nEntries);
-    cs.owner.resize(nEntries);
+  if (cs.entry.size() < nEntries + 16) {  // the AVX-512 pass stores sixteen at a time
+    cs.entry.resize(nEntries + 16);
+    cs.owner.resize(nEntries + 16);
   }
   std::int32_t* entry = cs.entry.data();
   std::int32_t* owner = cs.owner.data();
   int nTouch = 0;
-  for (int i = iBegin; i < iEnd; ++i) {
-    const Vec3 pi = pos[i];
-    const double ri = rad[i];
-    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-      const int j = partner[k];
-      const double sum = ri + rad[j];
-      const bool touch = norm2(pos[j] - pi) < sum * sum;
-      entry[nTouch] = k;
-      owner[nTouch] = i;
-      nTouch += touch;
-      if (kHistory) {
-        const std::uint8_t was = touched[k];
-        touched[k] = touch;
-        if (was > touch) hist[k] = {};  // contact broken: spring released (rare: the branch predicts well)
+  if (work.wideContacts) {
+    TouchPassArrays a;
+    a.position = reinterpret_cast<const double*>(pos);
+    a.partner = partner;
+    a.owner = nl.owner.data();
+    a.touchDistance2 = nl.touchDistance2.data();
+    a.touched = touched;
+    a.history = kHistory ? reinterpret_cast<double*>(hist) : nullptr;
+    a.begin = nl.start[iBegin];
+    a.end = nl.start[iEnd];
+    a.entry = entry;
+    a.ownerOut = owner;
+    nTouch = touchPassAvx512(a);
+  } else {
+    for (int i = iBegin; i < iEnd; ++i) {
+      const Vec3 pi = pos[i];
+      const double ri = rad[i];
+      for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+        const int j = partner[k];
+        const double sum = ri + rad[j];
+        const bool touch = norm2(pos[j] - pi) < sum * sum;
+        entry[nTouch] = k;
+        owner[nTouch] = i;
+        nTouch += touch;
+        if (kHistory) {
+          const std::uint8_t was = touched[k];
+          touched[k] = touch;
+          if (was > touch) hist[k] = {};  // contact broken: spring released (rare: the branch predicts well)
+        }
       }
     }
   }

@@ -1,6 +1,6 @@
-// The AVX-512 pair pass (sim/dem/contacts_wide.h): pass 2 of sim/dem/contacts.cpp, eight contacts
-// at a time. Compiled with -mavx512f -mavx512dq -ffp-contract=off (sim/CMakeLists.txt), called only
-// when the CPU has both. Everything it calls is inlined into the flattened kernel, and the lane
+// The AVX-512 pair passes (sim/dem/contacts_wide.h): passes 1 and 2 of sim/dem/contacts.cpp, eight
+// entries or contacts at a time. Compiled with -mavx512f -mavx512dq -ffp-contract=off
+// (sim/CMakeLists.txt), called only when the CPU has both. Everything they call is inlined into the flattened kernels, and the lane
 // types (lanes8 in contact_law.h) exist only here, so no AVX-512 code reaches a shared symbol.
 #include <immintrin.h>
 
@@ -140,6 +140,56 @@ __attribute__((flatten)) double pass(const PairPassArrays& a) {
 }
 
 }  // namespace
+
+// Pass 1 eight entries at a time. The entries run over all owners in one stream (NeighborList::
+// owner), so the lanes stay full although an owner has only ~5 entries in a settled bed.
+__attribute__((flatten)) int touchPassAvx512(const TouchPassArrays& a) {
+  const double* pos = a.position;
+  const bool history = a.touched != nullptr;
+  int nTouch = 0;
+  int k = a.begin;
+  const __m512i step = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 0, 0, 0, 0, 0, 0, 0);
+  for (; k + kLanes <= a.end; k += kLanes) {
+    const std::int32_t* j = a.partner + k;
+    const std::int32_t* i = a.owner + k;
+    const V3 d = rows3(pos, j) - rows3(pos, i);  // x_j - x_i
+    const __mmask8 touch = _mm512_cmp_pd_mask(__m512d(norm2(d)), _mm512_loadu_pd(a.touchDistance2 + k), _CMP_LT_OQ);
+    // the touching entries and their owners, packed to the front and stored as whole vectors
+    // (the arrays have sixteen entries of room past the end; the maskz forms with all-ones masks
+    // avoid the undefined upper halves GCC 12 warns about)
+    const __m512i kVec = _mm512_add_epi32(_mm512_set1_epi32(k), step);
+    const __m512i iVec = _mm512_maskz_loadu_epi32(0x00FF, i);
+    _mm512_storeu_si512(a.entry + nTouch, _mm512_maskz_compress_epi32(touch, kVec));
+    _mm512_storeu_si512(a.ownerOut + nTouch, _mm512_maskz_compress_epi32(touch, iVec));
+    nTouch += __builtin_popcount(touch);
+    if (history) {
+      const __m512i was = _mm512_maskz_cvtepu8_epi64(0xFF, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.touched + k)));
+      const unsigned broken = _mm512_test_epi64_mask(was, was) & ~touch;
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(a.touched + k), _mm512_mask_cvtepi64_epi8(_mm_setzero_si128(), 0xFF, _mm512_maskz_set1_epi64(touch, 1)));
+      for (unsigned b = broken; b; b &= b - 1) {  // contact broken: spring released (rare)
+        double* h = a.history + 3 * static_cast<long>(k + __builtin_ctz(b));
+        h[0] = h[1] = h[2] = 0;
+      }
+    }
+  }
+  for (; k < a.end; ++k) {  // the last few entries, as the scalar pass
+    const int i = a.owner[k], j = a.partner[k];
+    const double dx = pos[3 * j] - pos[3 * i], dy = pos[3 * j + 1] - pos[3 * i + 1], dz = pos[3 * j + 2] - pos[3 * i + 2];
+    const bool touch = dx * dx + dy * dy + dz * dz < a.touchDistance2[k];
+    a.entry[nTouch] = k;
+    a.ownerOut[nTouch] = i;
+    nTouch += touch;
+    if (history) {
+      const std::uint8_t was = a.touched[k];
+      a.touched[k] = touch;
+      if (was > touch) {
+        double* h = a.history + 3 * static_cast<long>(k);
+        h[0] = h[1] = h[2] = 0;
+      }
+    }
+  }
+  return nTouch;
+}
 
 double pairPassAvx512(const PairPassArrays& a) {
   if (a.history) return a.onePair ? pass<true, true>(a) : pass<true, false>(a);

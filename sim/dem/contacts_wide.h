@@ -1,5 +1,6 @@
-// The pair contact law eight contacts at a time in AVX-512 lanes (sim/dem/contacts_avx512.cpp),
-// chosen at run time when the CPU has AVX-512F and DQ. It applies the one law of
+// The pair contacts eight at a time in AVX-512 lanes (sim/dem/contacts_avx512.cpp), chosen at run
+// time when the CPU has AVX-512F and DQ: the touching test over the list entries (pass 1) and the
+// contact law on the touching pairs (pass 2). Pass 2 applies the one law of
 // sim/dem/contact_law.h with the same IEEE operations in the same order as the two-lane pass of
 // sim/dem/contacts.cpp (no fused multiply-add), and sums the forces contact by contact in list
 // order, so the forces are bit-identical to the two-lane pass.
@@ -32,6 +33,23 @@ struct PairPassArrays {
   double* force;                   // (x, y, z) per particle, accumulated
   double* torque;
 };
+
+// Pass 1 over the list entries [begin, end): which pairs touch (|x_j - x_i| < R_i + R_j, the same
+// test in the same IEEE operations as the scalar pass). Writes their entries and owners, ascending,
+// to entry / ownerOut (room for end - begin + 16), updates touched and releases the springs of
+// broken contacts as the scalar pass does; returns how many touch.
+struct TouchPassArrays {
+  const double* position;       // (x, y, z) per particle
+  const std::int32_t* partner;  // per entry
+  const std::int32_t* owner;    // per entry (NeighborList::owner)
+  const double* touchDistance2; // per entry (NeighborList::touchDistance2)
+  std::uint8_t* touched;        // per entry; null without tangential history
+  double* history;              // (x, y, z) per entry; null without tangential history
+  int begin = 0, end = 0;
+  std::int32_t* entry;          // out
+  std::int32_t* ownerOut;       // out
+};
+int touchPassAvx512(const TouchPassArrays& a);
 
 // true when this CPU runs the AVX-512 pass and VIBROBED_SIMD is not "sse2"
 bool wideContactsAvailable();

@@ -53,7 +53,8 @@ TEST(Step, DeterministicForFixedThreadCount) {
 }
 
 TEST(Step, WidePairPassMatchesTwoLanePassBitForBit) {
-  // the AVX-512 pair pass (sim/dem/contacts_wide.h) against the two-lane pass: the same vibrated,
+  // the AVX-512 pair passes (sim/dem/contacts_wide.h: the touching test over the entries and the
+  // contact law) against the scalar test and the two-lane law: the same vibrated,
   // polydisperse two-species bed (per-pair parameters, tangential history) for 1,000 steps
   const bool wide = sim::wideContactsAvailable();
   for (int threads : {1, 2}) {
