@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/dem/integrate_wide.h"
 #include "sim/gas/gas_workspace.h"
 #include "sim/profile.h"
 #include "sim/vec3.h"
@@ -88,8 +89,10 @@ struct Workspace {
   std::vector<std::vector<Vec3>> threadTorque;
   std::vector<ContactScratch> contactScratch;   // (nThreads)
   std::vector<Vec3> planeForce;                 // [N] force of the particles on each plane, last pass
+  std::vector<double> wallPlanes;               // the planes for the AVX-512 wall pass (kWallPlaneStride per plane)
   std::vector<Vec3> threadPlaneForce;           // per-thread plane forces of the wall pass (nThreads x rows)
   std::vector<double> threadRatio;              // per-thread max overlap / d of a contact or wall pass
+  std::vector<WideBounds> threadBounds;         // per-thread displacement bounds of the AVX-512 integration
   std::vector<std::vector<std::int32_t>> buildPartners, buildCounts;  // per-thread scratch of the pair-list build
   std::vector<int> buildChunks;                 // (nThreads + 1) owner chunks of the pair-list build
   std::vector<std::int32_t> previousStart, previousPartner;  // the list before a rebuild without re-sort

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 
+#include <omp.h>
+
+#include "sim/dem/integrate_wide.h"
 #include "sim/dem/neighbor_list.h"
 
 namespace vibrobed::sim {
@@ -25,12 +28,40 @@ void integrateParticles(const Model& model, State& state, Workspace& work) {
   const Vec3* xw = work.walls.positionAtBuild.data();
   const int intruder = work.intruder.index;  // has its own list criterion (intruder.cpp)
   DisplacementBounds b;
+  if (work.wideContacts) {  // the same loop eight particles at a time (sim/dem/integrate_wide.h)
+    const int nThreads = work.nThreads;
+    std::vector<WideBounds>& part = work.threadBounds;
+    part.resize(nThreads);
+#pragma omp parallel num_threads(nThreads)
+    {
+      // the particles schedule(static) gives this thread (the other loops over particles share it)
+      const int tid = omp_get_thread_num(), q = n / nThreads, r = n % nThreads;
+      IntegrateArrays a;
+      a.position = &x[0].x;
+      a.velocity = &v[0].x;
+      a.angularVelocity = &w[0].x;
+      a.force = &f[0].x;
+      a.torque = &t[0].x;
+      a.invMass = im;
+      a.invInertia = ii;
+      a.positionAtBuild = &x0[0].x;
+      a.wallPositionAtBuild = &xw[0].x;
+      a.dt = dt;
+      a.begin = tid * q + std::min(tid, r);
+      a.end = a.begin + q + (tid < r);
+      a.skip = intruder;
+      part[tid] = integrateAvx512(a);
+    }
+    for (const WideBounds& p : part)  // in thread order
+      b.merge({{p.lo[0], p.lo[1], p.lo[2]}, {p.hi[0], p.hi[1], p.hi[2]}, p.pair2, p.wall2});
+  } else {
 #pragma omp parallel for num_threads(work.nThreads) schedule(static) reduction(bounds : b)
-  for (int i = 0; i < n; ++i) {
-    v[i] += (dt * im[i]) * f[i];  // eq. 2.15
-    x[i] += dt * v[i];            // eq. 2.16
-    w[i] += (dt * ii[i]) * t[i];  // eq. 2.17
-    if (i != intruder) b.add(x[i] - x0[i], x[i] - xw[i]);
+    for (int i = 0; i < n; ++i) {
+      v[i] += (dt * im[i]) * f[i];  // eq. 2.15
+      x[i] += dt * v[i];            // eq. 2.16
+      w[i] += (dt * ii[i]) * t[i];  // eq. 2.17
+      if (i != intruder) b.add(x[i] - x0[i], x[i] - xw[i]);
+    }
   }
   storeDisplacementBounds(b, work);
 }
