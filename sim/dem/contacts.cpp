@@ -267,6 +267,32 @@ double wallLoop(const Model& model, State& state, Workspace& work, const PlaneMo
   const double dt = model.particleTimeStep;
   const Vec3* pos = state.position.data();
   const double* rad = state.radius.data();
+  if (work.wideContacts) {  // both passes eight at a time (sim/dem/contacts_wide.h)
+    WallPassArrays a;
+    a.position = &pos[0].x;
+    a.velocity = &state.velocity[0].x;
+    a.angularVelocity = &state.angularVelocity[0].x;
+    a.radius = rad;
+    a.species = state.species.data();
+    a.particle = wl.particle.data();
+    a.plane = wl.plane.data();
+    a.sqrtMass = wl.sqrtMass.data();
+    a.touched = history ? wl.touched.data() : nullptr;
+    a.history = history ? &wl.history[0].x : nullptr;
+    a.touching = wl.touching.data() + begin;
+    a.begin = static_cast<int>(begin);
+    a.end = static_cast<int>(end);
+    a.planes = work.wallPlanes.data();
+    a.moving = kMoving;
+    a.wallPairs = model.wallPairs.data();
+    a.onePair = std::all_of(model.wallPairs.begin(), model.wallPairs.end(),
+                            [&](const PairParameters& p) { return samePairParameters(p, model.wallPairs[0]); });
+    a.dt = dt;
+    a.force = &state.force[0].x;
+    a.torque = &state.torque[0].x;
+    a.planeForce = &planeForce[0].x;
+    return wallPassAvx512(a);
+  }
   const auto gapOf = [&](int i, int p) {
     return dot(model.planes[p].normal, pos[i]) - (kMoving ? motion->offset[p] : model.planes[p].offset);
   };
@@ -315,6 +341,15 @@ void addWallForces(const Model& model, State& state, Workspace& work) {
   if (model.movingPlanes) {
     planeMotionsAt(model, state.time, work.planeMotion);  // once per step, not per contact
     motion = &work.planeMotion;
+  }
+  if (work.wideContacts) {  // the planes as the AVX-512 wall pass reads them
+    work.wallPlanes.assign(kWallPlaneStride * nPlanes, 0.0);
+    for (size_t p = 0; p < nPlanes; ++p) {
+      double* q = &work.wallPlanes[kWallPlaneStride * p];
+      const Vec3 n = model.planes[p].normal, v = motion ? motion->velocity[p] : Vec3{};
+      q[0] = n.x, q[1] = n.y, q[2] = n.z, q[3] = motion ? motion->offset[p] : model.planes[p].offset;
+      q[4] = v.x, q[5] = v.y, q[6] = v.z;
+    }
   }
   const auto loop = [&](size_t begin, size_t end, Vec3* planeForce) {
     return model.movingPlanes ? wallLoop<true>(model, state, work, motion, begin, end, planeForce)

@@ -51,6 +51,34 @@ struct TouchPassArrays {
 };
 int touchPassAvx512(const TouchPassArrays& a);
 
+// The wall contacts (eq. 2.10) of entries [begin, end) of the wall list, both passes eight at a
+// time, as wallLoop in sim/dem/contacts.cpp: the same touching test, the same law on the touching
+// entries, and the forces added particle by particle in list order. Returns the largest overlap / d.
+struct WallPassArrays {
+  const double* position;         // (x, y, z) per particle
+  const double* velocity;
+  const double* angularVelocity;
+  const double* radius;
+  const std::int32_t* species;
+  const std::int32_t* particle;   // wall list, per entry
+  const std::int32_t* plane;
+  const double* sqrtMass;
+  std::uint8_t* touched;          // per entry; null without tangential history
+  double* history;                // (x, y, z) per entry; null without tangential history
+  std::int32_t* touching;         // scratch from begin: room for end - begin entries
+  int begin = 0, end = 0;
+  const double* planes;           // per plane: normal (x, y, z), offset, velocity (x, y, z), 0
+  bool moving = false;            // the planes' velocities enter the relative velocity
+  const PairParameters* wallPairs;  // per species
+  bool onePair = false;           // every species has the same wall parameters
+  double dt = 0;
+  double* force;                  // (x, y, z) per particle, accumulated
+  double* torque;
+  double* planeForce;             // (x, y, z) per plane, accumulated
+};
+double wallPassAvx512(const WallPassArrays& a);
+constexpr int kWallPlaneStride = 8;  // doubles per plane in WallPassArrays::planes
+
 // true when this CPU runs the AVX-512 pass and VIBROBED_SIMD is not "sse2"
 bool wideContactsAvailable();
 // the AVX-512 pass; returns the largest overlap / d of the contacts

@@ -52,27 +52,62 @@ TEST(Step, DeterministicForFixedThreadCount) {
   }
 }
 
-TEST(Step, WidePairPassMatchesTwoLanePassBitForBit) {
-  // the AVX-512 pair passes (sim/dem/contacts_wide.h: the touching test over the entries and the
-  // contact law) against the scalar test and the two-lane law: the same vibrated,
-  // polydisperse two-species bed (per-pair parameters, tangential history) for 1,000 steps
+// a piston under a fixed column in vacuum (lab-frame walls, thesis §2.3): the bottom plate moves
+// and its velocity enters the wall contacts
+const char* kPiston = R"(
+[box]
+size = [1.65e-3, 0.65e-3, 6e-3]
+[[species]]
+name = "glass"
+density = 2525
+radius = 55e-6
+radius_sigma = 7.5e-6
+count = 1500
+[vibration]
+frequency = 55
+amplitude = 0.9e-3
+[gas]
+pressure = 0
+frame = "lab"
+moving_walls = "bottom"
+[neighbor]
+sort_every = 3
+)";
+
+TEST(Step, WidePassesMatchScalarPassesBitForBit) {
+  // the AVX-512 passes (sim/dem/contacts_wide.h, integrate_wide.h: the pair touching test and law,
+  // the wall passes, the integration) against the scalar and two-lane code: a vibrated, polydisperse
+  // two-species bed (per-pair parameters, tangential history) and a piston (moving plane), 1,000
+  // steps each; the particle state and the forces on the planes must agree bit for bit
   const bool wide = sim::wideContactsAvailable();
-  for (int threads : {1, 2}) {
-    unsigned long long hash[2];
-    int contacts = 0;
-    for (int run = 0; run < 2; ++run) {
-      sim::Compiled c = test::compileInline(kBed);
-      sim::Workspace work;
-      sim::prepareWorkspace(c.model, c.state, work, threads);
-      EXPECT_EQ(work.wideContacts, wide);
-      work.wideContacts = run == 0 && wide;
-      for (int k = 0; k < 1000; ++k) sim::step(c.model, c.state, work);
-      hash[run] = sim::stateHash(c.state);
-      contacts = static_cast<int>(work.neighbors.partner.size());
+  for (const char* scene : {kBed, kPiston}) {
+    for (int threads : {1, 2}) {
+      unsigned long long hash[2];
+      std::vector<sim::Vec3> planeForce[2];
+      int contacts = 0, wallEntries = 0;
+      for (int run = 0; run < 2; ++run) {
+        sim::Compiled c = test::compileInline(scene);
+        sim::Workspace work;
+        sim::prepareWorkspace(c.model, c.state, work, threads);
+        EXPECT_EQ(work.wideContacts, wide);
+        work.wideContacts = run == 0 && wide;
+        for (int k = 0; k < 1000; ++k) sim::step(c.model, c.state, work);
+        hash[run] = sim::stateHash(c.state);
+        planeForce[run] = work.planeForce;
+        contacts = static_cast<int>(work.neighbors.partner.size());
+        wallEntries = static_cast<int>(work.walls.particle.size());
+        if (scene == kPiston) {
+          EXPECT_TRUE(c.model.movingPlanes);
+        }
+      }
+      std::printf("%s, %d thread(s): %s hash %016llx, scalar hash %016llx (%d pair-list and %d wall-list entries at the end)\n",
+                  scene == kBed ? "vibrated bed" : "piston", threads,
+                  wide ? "AVX-512" : "AVX-512 not on this CPU; scalar again:", hash[0], hash[1], contacts, wallEntries);
+      EXPECT_EQ(hash[0], hash[1]);
+      ASSERT_EQ(planeForce[0].size(), planeForce[1].size());
+      for (size_t p = 0; p < planeForce[0].size(); ++p)
+        for (int e = 0; e < 3; ++e) EXPECT_EQ(planeForce[0][p][e], planeForce[1][p][e]) << "plane " << p;
     }
-    std::printf("pair pass, %d thread(s): %s hash %016llx, two-lane hash %016llx (%d pair-list entries at the end)\n",
-                threads, wide ? "AVX-512" : "AVX-512 not on this CPU; two-lane again:", hash[0], hash[1], contacts);
-    EXPECT_EQ(hash[0], hash[1]);
   }
 }
 
