@@ -9,6 +9,7 @@
 #include "sim/dem/contact_law.h"
 #include "sim/dem/contacts_wide.h"
 #include "sim/dem/forces.h"
+#include "sim/dem/integrate_wide.h"
 #include "sim/particle_frame.h"
 
 namespace vibrobed::sim {
@@ -26,6 +27,16 @@ void clearForcesAddBody(const Model& model, State& state, const Workspace& work)
   const BoxMotion frame = particleFrameAt(model, state.time);
   const Vec3 g = model.gravity - Vec3{0, 0, frame.a};  // particle frame: g - a_box(t), eq. 2.1 (g when the bottom is fixed)
   const int n = state.nParticles;
+  if (work.wideContacts) {  // eight particles at a time (sim/dem/integrate_wide.h)
+    const double gc[3] = {g.x, g.y, g.z};
+#pragma omp parallel num_threads(work.nThreads)
+    {
+      const int t = omp_get_thread_num(), nt = omp_get_num_threads(), q = n / nt, r = n % nt;
+      const int begin = t * q + std::min(t, r);  // the particles schedule(static) gives thread t
+      bodyForcesAvx512(&state.force[0].x, &state.torque[0].x, state.invMass.data(), gc, begin, begin + q + (t < r));
+    }
+    return;
+  }
   // the same static partition as the contact reduction and the integration: each thread keeps
   // its particles' cache lines
 #pragma omp parallel for num_threads(work.nThreads) schedule(static)

@@ -115,4 +115,31 @@ __attribute__((flatten)) WideBounds integrateAvx512(const IntegrateArrays& a) {
   return b;
 }
 
+__attribute__((flatten)) void bodyForcesAvx512(double* force, double* torque, const double* invMass, const double g[3],
+                                               int begin, int end) {
+  const auto one = [&](int i) {
+    const double im = invMass[i];
+    const double m = im > 0 ? 1.0 / im : 0.0;
+    for (int c = 0; c < 3; ++c) force[3 * i + c] = im > 0 ? m * g[c] : 0.0, torque[3 * i + c] = 0;
+  };
+  // g in the flat slots: slot s holds component s % 3 (vector m starts at slot 8m)
+  const __m512d gSlot[3] = {_mm512_setr_pd(g[0], g[1], g[2], g[0], g[1], g[2], g[0], g[1]),
+                            _mm512_setr_pd(g[2], g[0], g[1], g[2], g[0], g[1], g[2], g[0]),
+                            _mm512_setr_pd(g[1], g[2], g[0], g[1], g[2], g[0], g[1], g[2])};
+  int i = begin;
+  for (; i + 8 <= end; i += 8) {
+    const __m512d im = _mm512_loadu_pd(invMass + i);
+    const __mmask8 massive = _mm512_cmp_pd_mask(im, _mm512_setzero_pd(), _CMP_GT_OQ);
+    __m512d m[3];
+    spread(_mm512_maskz_div_pd(massive, _mm512_set1_pd(1.0), im), m);  // m = 1 / invMass, 0 where glued
+    for (int q = 0; q < 3; ++q) {
+      const long s = 3L * i + 8 * q;
+      const __mmask8 slotMassive = _mm512_cmp_pd_mask(m[q], _mm512_setzero_pd(), _CMP_GT_OQ);  // +0, as the scalar loop, not 0 g
+      _mm512_storeu_pd(force + s, _mm512_maskz_mul_pd(slotMassive, m[q], gSlot[q]));
+      _mm512_storeu_pd(torque + s, _mm512_setzero_pd());
+    }
+  }
+  for (; i < end; ++i) one(i);
+}
+
 }  // namespace vibrobed::sim

@@ -33,4 +33,8 @@ struct WideBounds {
 
 WideBounds integrateAvx512(const IntegrateArrays& a);
 
+// force = m g (0 for glued particles, invMass 0) and torque = 0 for particles [begin, end), as
+// clearForcesAddBody in sim/dem/contacts.cpp
+void bodyForcesAvx512(double* force, double* torque, const double* invMass, const double g[3], int begin, int end);
+
 }  // namespace vibrobed::sim

@@ -2,6 +2,7 @@
 // against brute force, including history carried through rebuilds and re-sorts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "sim/dem/contacts_wide.h"
@@ -80,7 +81,10 @@ TEST(Step, WidePassesMatchScalarPassesBitForBit) {
   // two-species bed (per-pair parameters, tangential history) and a piston (moving plane), 1,000
   // steps each; the particle state and the forces on the planes must agree bit for bit
   const bool wide = sim::wideContactsAvailable();
-  for (const char* scene : {kBed, kPiston}) {
+  // the bed with rough side walls: glued beads (infinite mass) among the contacts
+  const std::string roughBed = std::string(kBed).replace(std::string(kBed).find("[[species]]"), 0,
+                                                         "[box.rough_walls]\nfaces = [\"x-\", \"x+\"]\nheight = 3e-3\n");
+  for (const char* scene : {roughBed.c_str(), kPiston}) {
     for (int threads : {1, 2}) {
       unsigned long long hash[2];
       std::vector<sim::Vec3> planeForce[2];
@@ -98,10 +102,12 @@ TEST(Step, WidePassesMatchScalarPassesBitForBit) {
         wallEntries = static_cast<int>(work.walls.particle.size());
         if (scene == kPiston) {
           EXPECT_TRUE(c.model.movingPlanes);
+        } else {
+          EXPECT_GT(std::count(c.state.invMass.begin(), c.state.invMass.end(), 0.0), 0) << "glued beads";
         }
       }
       std::printf("%s, %d thread(s): %s hash %016llx, scalar hash %016llx (%d pair-list and %d wall-list entries at the end)\n",
-                  scene == kBed ? "vibrated bed" : "piston", threads,
+                  scene == kPiston ? "piston" : "vibrated bed, rough side walls", threads,
                   wide ? "AVX-512" : "AVX-512 not on this CPU; scalar again:", hash[0], hash[1], contacts, wallEntries);
       EXPECT_EQ(hash[0], hash[1]);
       ASSERT_EQ(planeForce[0].size(), planeForce[1].size());
