@@ -73,7 +73,9 @@ TEST(ContactLaw, C2ObliqueSticking) {
       std::printf("C2 %s sticking K_N = %4.0f: tangential contact-point velocity ratio = %.5f (|err| %.2e; target "
                   "-0.33 +- 2e-3 at K_N = 10)\n", wall ? "wall" : "pair", kn, r.tangentRatio, err);
       EXPECT_LT(err, previous) << "no convergence";
-      if (kn >= 250) EXPECT_LT(err, 5e-3);
+      if (kn >= 250) {
+        EXPECT_LT(err, 5e-3);
+      }
       previous = err;
     }
   }
