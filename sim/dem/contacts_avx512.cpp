@@ -46,6 +46,26 @@ inline void storeRows3(double* base, const std::int32_t* r, const V3& v, __mmask
 // base[idx[l]] in lane l (one hardware gather)
 inline Vd gather1(const double* base, __m256i idx) { return Vd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, idx, base, 8)); }
 
+// the touching flags of entry k (one, or eight from k) after a touching test, and the springs of
+// the contacts that broke released, as the scalar passes do (breaking is rare)
+inline void markTouched(std::uint8_t* touched, double* history, int k, bool touch) {
+  const std::uint8_t was = touched[k];
+  touched[k] = touch;
+  if (was > touch) {
+    double* h = history + 3 * static_cast<long>(k);
+    h[0] = h[1] = h[2] = 0;
+  }
+}
+inline void markTouched8(std::uint8_t* touched, double* history, int k, __mmask8 touch) {
+  const __m512i was = _mm512_maskz_cvtepu8_epi64(0xFF, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(touched + k)));
+  const unsigned broken = _mm512_test_epi64_mask(was, was) & ~touch;
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(touched + k), _mm512_mask_cvtepi64_epi8(_mm_setzero_si128(), 0xFF, _mm512_maskz_set1_epi64(touch, 1)));
+  for (unsigned b = broken; b; b &= b - 1) {
+    double* h = history + 3 * static_cast<long>(k + __builtin_ctz(b));
+    h[0] = h[1] = h[2] = 0;
+  }
+}
+
 template <bool kHistory, bool kOnePair>
 __attribute__((flatten)) double pass(const PairPassArrays& a) {
   const double* pos = a.position;
@@ -171,15 +191,7 @@ __attribute__((flatten)) int touchPassAvx512(const TouchPassArrays& a) {
     _mm512_storeu_si512(a.entry + nTouch, _mm512_maskz_compress_epi32(touch, kVec));
     _mm512_storeu_si512(a.ownerOut + nTouch, _mm512_maskz_compress_epi32(touch, iVec));
     nTouch += __builtin_popcount(touch);
-    if (history) {
-      const __m512i was = _mm512_maskz_cvtepu8_epi64(0xFF, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.touched + k)));
-      const unsigned broken = _mm512_test_epi64_mask(was, was) & ~touch;
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(a.touched + k), _mm512_mask_cvtepi64_epi8(_mm_setzero_si128(), 0xFF, _mm512_maskz_set1_epi64(touch, 1)));
-      for (unsigned b = broken; b; b &= b - 1) {  // contact broken: spring released (rare)
-        double* h = a.history + 3 * static_cast<long>(k + __builtin_ctz(b));
-        h[0] = h[1] = h[2] = 0;
-      }
-    }
+    if (history) markTouched8(a.touched, a.history, k, touch);
   }
   for (; k < a.end; ++k) {  // the last few entries, as the scalar pass
     const int i = a.owner[k], j = a.partner[k];
@@ -188,14 +200,7 @@ __attribute__((flatten)) int touchPassAvx512(const TouchPassArrays& a) {
     a.entry[nTouch] = k;
     a.ownerOut[nTouch] = i;
     nTouch += touch;
-    if (history) {
-      const std::uint8_t was = a.touched[k];
-      a.touched[k] = touch;
-      if (was > touch) {
-        double* h = a.history + 3 * static_cast<long>(k);
-        h[0] = h[1] = h[2] = 0;
-      }
-    }
+    if (history) markTouched(a.touched, a.history, k, touch);
   }
   return nTouch;
 }
@@ -228,15 +233,7 @@ __attribute__((flatten)) double wallPass(const WallPassArrays& a) {
     const int nNew = __builtin_popcount(touch);
     _mm512_mask_storeu_epi32(touching + nTouch, static_cast<__mmask16>((1u << nNew) - 1), packed);
     nTouch += nNew;
-    if (kHistory) {
-      const __m512i was = _mm512_maskz_cvtepu8_epi64(0xFF, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a.touched + k)));
-      const unsigned broken = _mm512_test_epi64_mask(was, was) & ~touch;
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(a.touched + k), _mm512_mask_cvtepi64_epi8(_mm_setzero_si128(), 0xFF, _mm512_maskz_set1_epi64(touch, 1)));
-      for (unsigned b = broken; b; b &= b - 1) {  // contact broken: spring released
-        double* h = a.history + 3 * static_cast<long>(k + __builtin_ctz(b));
-        h[0] = h[1] = h[2] = 0;
-      }
-    }
+    if (kHistory) markTouched8(a.touched, a.history, k, touch);
   }
   for (; k < a.end; ++k) {  // the last few entries, as the scalar pass
     const int i = a.particle[k];
@@ -245,14 +242,7 @@ __attribute__((flatten)) double wallPass(const WallPassArrays& a) {
     const bool touch = gap < a.radius[i];
     touching[nTouch] = k;
     nTouch += touch;
-    if (kHistory) {
-      const std::uint8_t was = a.touched[k];
-      a.touched[k] = touch;
-      if (was > touch) {
-        double* h = a.history + 3 * static_cast<long>(k);
-        h[0] = h[1] = h[2] = 0;
-      }
-    }
+    if (kHistory) markTouched(a.touched, a.history, k, touch);
   }
 
   const auto broadcast = [](const PairParameters& p) {
