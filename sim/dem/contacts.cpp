@@ -9,6 +9,7 @@
 #include "sim/dem/contact_law.h"
 #include "sim/dem/contacts_wide.h"
 #include "sim/dem/forces.h"
+#include "sim/dem/integrate.h"
 #include "sim/dem/integrate_wide.h"
 #include "sim/particle_frame.h"
 
@@ -31,9 +32,8 @@ void clearForcesAddBody(const Model& model, State& state, const Workspace& work)
     const double gc[3] = {g.x, g.y, g.z};
 #pragma omp parallel num_threads(work.nThreads)
     {
-      const int t = omp_get_thread_num(), nt = omp_get_num_threads(), q = n / nt, r = n % nt;
-      const int begin = t * q + std::min(t, r);  // the particles schedule(static) gives thread t
-      bodyForcesAvx512(&state.force[0].x, &state.torque[0].x, state.invMass.data(), gc, begin, begin + q + (t < r));
+      const ParticleRange range = staticRange(n, omp_get_thread_num(), omp_get_num_threads());
+      bodyForcesAvx512(&state.force[0].x, &state.torque[0].x, state.invMass.data(), gc, range.begin, range.end);
     }
     return;
   }

@@ -34,8 +34,8 @@ void integrateParticles(const Model& model, State& state, Workspace& work) {
     part.resize(nThreads);
 #pragma omp parallel num_threads(nThreads)
     {
-      // the particles schedule(static) gives this thread (the other loops over particles share it)
-      const int tid = omp_get_thread_num(), q = n / nThreads, r = n % nThreads;
+      const int tid = omp_get_thread_num();
+      const ParticleRange range = staticRange(n, tid, nThreads);
       IntegrateArrays a;
       a.position = &x[0].x;
       a.velocity = &v[0].x;
@@ -47,8 +47,8 @@ void integrateParticles(const Model& model, State& state, Workspace& work) {
       a.positionAtBuild = &x0[0].x;
       a.wallPositionAtBuild = &xw[0].x;
       a.dt = dt;
-      a.begin = tid * q + std::min(tid, r);
-      a.end = a.begin + q + (tid < r);
+      a.begin = range.begin;
+      a.end = range.end;
       a.skip = intruder;
       part[tid] = integrateAvx512(a);
     }
