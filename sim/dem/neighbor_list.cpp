@@ -117,6 +117,43 @@ void sortByCell(State& state, Workspace& work, std::vector<OldContact>& contacts
   permute(work.cells.cellOf, order);
 }
 
+}  // namespace
+
+void setEntryOwners(const State& state, Workspace& work) {
+  // the owner of every entry: the AVX-512 touching pass runs over the entries, not owner by owner
+  // and its touching distance squared (radii do not change during a run)
+  NeighborList& nl = work.neighbors;
+  const int n = static_cast<int>(nl.start.size()) - 1;
+  const bool owners = work.wideContacts;
+  nl.owner.resize(owners ? nl.partner.size() : 0);
+  nl.touchDistance2.resize(owners ? nl.partner.size() : 0);
+  if (!owners) return;
+#pragma omp parallel for num_threads(work.nThreads) schedule(static)
+  for (int i = 0; i < n; ++i)
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      const double sum = state.radius[i] + state.radius[nl.partner[k]];
+      nl.owner[k] = i;
+      nl.touchDistance2[k] = sum * sum;
+    }
+}
+
+void balanceListThreads(Workspace& work) {
+  // owner ranges per thread balanced on entries (the contact loop's static partition)
+  NeighborList& nl = work.neighbors;
+  const int n = static_cast<int>(nl.start.size()) - 1, nThreads = work.nThreads;
+  nl.threadBegin.assign(nThreads + 1, n);
+  nl.threadBegin[0] = 0;
+  const long long total = nl.start[n];
+  int i = 0;
+  for (int t = 1; t < nThreads; ++t) {
+    const long long target = total * t / nThreads;
+    while (i < n && nl.start[i] < target) ++i;
+    nl.threadBegin[t] = i;
+  }
+}
+
+namespace {
+
 void buildPairs(const Model& model, const State& state, Workspace& work) {
   NeighborList& nl = work.neighbors;
   const CellGrid& g = work.cells;
@@ -200,32 +237,12 @@ void buildPairs(const Model& model, const State& state, Workspace& work) {
   for (int i = 0; i < n; ++i) nl.start[i + 1] += nl.start[i];
   // sqrt(m_eff) per pair, eq. 2.9 (glued partners have infinite mass): the kernel only looks it up
   nl.sqrtReducedMass.resize(nl.partner.size());
-  // the owner of every entry: the AVX-512 touching pass runs over the entries, not owner by owner
-  // and its touching distance squared (radii do not change during a run)
-  const bool owners = work.wideContacts;
-  nl.owner.resize(owners ? nl.partner.size() : 0);
-  nl.touchDistance2.resize(owners ? nl.partner.size() : 0);
 #pragma omp parallel for num_threads(nThreads) schedule(static)
   for (int i = 0; i < n; ++i)
-    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-      const int j = nl.partner[k];
-      nl.sqrtReducedMass[k] = std::sqrt(1.0 / (state.invMass[i] + state.invMass[j]));
-      if (owners) {
-        const double sum = state.radius[i] + state.radius[j];
-        nl.owner[k] = i;
-        nl.touchDistance2[k] = sum * sum;
-      }
-    }
-  // owner ranges per thread balanced on entries (the contact loop's static partition)
-  nl.threadBegin.assign(nThreads + 1, n);
-  nl.threadBegin[0] = 0;
-  const long long total = nl.start[n];
-  int i = 0;
-  for (int t = 1; t < nThreads; ++t) {
-    const long long target = total * t / nThreads;
-    while (i < n && nl.start[i] < target) ++i;
-    nl.threadBegin[t] = i;
-  }
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k)
+      nl.sqrtReducedMass[k] = std::sqrt(1.0 / (state.invMass[i] + state.invMass[nl.partner[k]]));
+  setEntryOwners(state, work);
+  balanceListThreads(work);
 }
 
 void buildWalls(const Model& model, const State& state, Workspace& work) {

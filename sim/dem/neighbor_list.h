@@ -34,6 +34,12 @@ struct DisplacementBounds {
     wall2 = std::max(wall2, o.wall2);
   }
 };
+// Per-entry owner and (R_i + R_j)^2 of the AVX-512 touching pass (empty unless work.wideContacts),
+// and the contact loop's owner ranges per thread balanced on entries: part of every build, and
+// redone when a checkpoint's lists are loaded (sim/checkpoint.h).
+void setEntryOwners(const State& state, Workspace& work);
+void balanceListThreads(Workspace& work);
+
 // What the integration measured, for the next updateNeighborList.
 void storeDisplacementBounds(const DisplacementBounds& bounds, Workspace& work);
 
