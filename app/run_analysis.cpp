@@ -76,4 +76,16 @@ void RunAnalysis::write(const sim::Model& model, const sim::State& state, const 
   summary.add("gamma", g > 0 ? model.vibration.gamma(g) : 0.0);
 }
 
+void RunAnalysis::save(sim::ArchiveWriter& out) const {
+  out.tag("RANL");
+  out.pod(nextSample_);
+  cycle_.save(out);
+}
+
+void RunAnalysis::load(sim::ArchiveReader& in) {
+  in.tag("RANL");
+  in.pod(nextSample_);
+  cycle_.load(in);
+}
+
 }  // namespace vibrobed::app

@@ -18,6 +18,8 @@ class RunAnalysis {
   void afterStep(const sim::Model& model, const sim::State& state);
   // DIR/profile.csv and DIR/cycle.csv; classification, intensity and vibration parameters to summary.
   void write(const sim::Model& model, const sim::State& state, const std::string& dir, JsonObject& summary) const;
+  void save(sim::ArchiveWriter& out) const;  // checkpoint (app/checkpoint_file.h)
+  void load(sim::ArchiveReader& in);
 
  private:
   int profileBins_;

@@ -185,4 +185,46 @@ void ImpactAnalysis::write(const sim::Model& model, const std::string& dir, Json
   }
 }
 
+void FieldAnalysis::save(sim::ArchiveWriter& out) const {
+  out.tag("FANL");
+  out.pod(next_);
+  out.pod(havePrevious_);
+  sim::saveSnapshot(out, previous_);
+  velocity_.save(out);
+  flux_.save(out);
+}
+
+void FieldAnalysis::load(sim::ArchiveReader& in) {
+  in.tag("FANL");
+  in.pod(next_);
+  in.pod(havePrevious_);
+  sim::loadSnapshot(in, previous_);
+  velocity_.load(in);
+  flux_.load(in);
+}
+
+void ImpactAnalysis::save(sim::ArchiveWriter& out) const {
+  out.tag("IANL");
+  for (double v : {next_, bin_, surface_, threshold_, speed_}) out.pod(v);
+  out.str(csv_);
+  out.pod(rows_);
+  const bool released = !tracker_.empty();
+  out.pod(released);
+  if (released) tracker_.front().save(out);
+}
+
+void ImpactAnalysis::load(sim::ArchiveReader& in) {
+  in.tag("IANL");
+  for (double* v : {&next_, &bin_, &surface_, &threshold_, &speed_}) in.pod(*v);
+  in.str(csv_);
+  in.pod(rows_);
+  bool released = false;
+  in.pod(released);
+  tracker_.clear();
+  if (released) {
+    tracker_.emplace_back(surface_, bin_);
+    tracker_.front().load(in);
+  }
+}
+
 }  // namespace vibrobed::app

@@ -27,6 +27,8 @@ class FieldAnalysis {
   // fullest window's mean particle count (the bed, not the dilute top or the freeboard).
   std::vector<uint8_t> analysedWindows(const sim::Model& model) const;
   const sim::FieldAverage& velocity() const { return velocity_; }
+  void save(sim::ArchiveWriter& out) const;  // checkpoint (app/checkpoint_file.h)
+  void load(sim::ArchiveReader& in);
 
  private:
   void capture(const sim::Model& model, const sim::State& state);
@@ -48,6 +50,8 @@ class ImpactAnalysis {
   void afterStep(const sim::Model& model, const sim::State& state);
   void write(const sim::Model& model, const std::string& dir, JsonObject& summary) const;
   const sim::VoidCollapseTracker* tracker() const { return tracker_.empty() ? nullptr : &tracker_.front(); }
+  void save(sim::ArchiveWriter& out) const;  // checkpoint (app/checkpoint_file.h)
+  void load(sim::ArchiveReader& in);
 
  private:
   bool enabled_ = false;

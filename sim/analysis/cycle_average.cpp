@@ -67,4 +67,21 @@ double CycleAccumulator::meanGap(int b) const { return count_[b] ? gap_[b] / cou
 double CycleAccumulator::meanPackingFraction(int b) const { return count_[b] ? phi_[b] / count_[b] : 0; }
 double CycleAccumulator::meanHRel(int b) const { return count_[b] ? hRel_[b] / count_[b] : 0; }
 
+void CycleAccumulator::save(ArchiveWriter& out) const {
+  out.vec(count_);
+  out.vec(gap_);
+  out.vec(phi_);
+  out.vec(hRel_);
+}
+
+void CycleAccumulator::load(ArchiveReader& in) {
+  const size_t bins = count_.size();
+  in.vec(count_);
+  in.vec(gap_);
+  in.vec(phi_);
+  in.vec(hRel_);
+  if (count_.size() != bins || gap_.size() != bins || phi_.size() != bins || hRel_.size() != bins)
+    throw CheckpointError("checkpoint: the cycle average has another number of phase bins");
+}
+
 }  // namespace vibrobed::sim

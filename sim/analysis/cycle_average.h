@@ -3,6 +3,7 @@
 #pragma once
 #include <vector>
 
+#include "sim/archive.h"
 #include "sim/model.h"
 #include "sim/state.h"
 
@@ -33,6 +34,8 @@ class CycleAccumulator {
   double meanGap(int bin) const;              // [m]
   double meanPackingFraction(int bin) const;  // [-]
   double meanHRel(int bin) const;             // [m]
+  void save(ArchiveWriter& out) const;        // checkpoint (sim/checkpoint.h)
+  void load(ArchiveReader& in);
 
  private:
   std::vector<long long> count_;

@@ -230,4 +230,48 @@ void writeVelocityGridCsv(const std::string& path, const VelocityGrid& f) {
   commit(out, path);
 }
 
+namespace {
+
+template <class Archive, class G>
+void gridArrays(Archive& a, G& g) {
+  a.pod(g.nx);
+  a.pod(g.ny);
+  a.vec(g.px);
+  a.vec(g.py);
+  a.vec(g.x);
+  a.vec(g.z);
+  a.vec(g.vx);
+  a.vec(g.vz);
+  a.vec(g.weight);
+  a.vec(g.valid);
+}
+
+}  // namespace
+
+void FieldAverage::save(ArchiveWriter& out) const {
+  gridArrays(out, sum_);
+  out.vec(particles_);
+  out.pod(fields_);
+}
+
+void FieldAverage::load(ArchiveReader& in) {
+  gridArrays(in, sum_);
+  in.vec(particles_);
+  in.pod(fields_);
+}
+
+void saveSnapshot(ArchiveWriter& out, const ParticleSnapshot& s) {
+  out.pod(s.time);
+  out.pod(s.zShift);
+  out.vec(s.position);
+  out.vec(s.radius);
+}
+
+void loadSnapshot(ArchiveReader& in, ParticleSnapshot& s) {
+  in.pod(s.time);
+  in.pod(s.zShift);
+  in.vec(s.position);
+  in.vec(s.radius);
+}
+
 }  // namespace vibrobed::sim

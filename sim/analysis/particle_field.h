@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sim/analysis/piv.h"
+#include "sim/archive.h"
 #include "sim/model.h"
 #include "sim/state.h"
 
@@ -37,6 +38,8 @@ struct ParticleSnapshot {
   std::vector<double> radius;      // [m] (max id + 1), 0 = no mobile particle with this id
 };
 ParticleSnapshot takeSnapshot(const State& state, double zShift = 0);
+void saveSnapshot(ArchiveWriter& out, const ParticleSnapshot& snapshot);  // checkpoint (sim/checkpoint.h)
+void loadSnapshot(ArchiveReader& in, ParticleSnapshot& snapshot);
 
 enum class ParticleLayer { Front, Depth };  // centre within one diameter of y = 0 | all
 
@@ -67,6 +70,8 @@ class FieldAverage {
   VelocityGrid mean() const;  // weight = number of fields that contributed
   std::vector<double> meanWeight() const;  // mean instantaneous weight (particles per window)
   int fields() const { return fields_; }
+  void save(ArchiveWriter& out) const;  // checkpoint (sim/checkpoint.h)
+  void load(ArchiveReader& in);
 
  private:
   VelocityGrid sum_;

@@ -75,4 +75,22 @@ void VoidCollapseTracker::add(double t, double z, double radius, const VoidState
     }
 }
 
+void VoidCollapseTracker::save(ArchiveWriter& out) const {
+  for (double v : {surface_, bin_, impactTime_, zc_, tc_, tClose_, maxDepth_, firstClosedT_, firstClosedLid_}) out.pod(v);
+  out.pod(collapsed_);
+  out.pod(deepEnough_);
+  out.pod(closedRun_);
+  out.vec(times_);
+  out.vec(heights_);
+}
+
+void VoidCollapseTracker::load(ArchiveReader& in) {
+  for (double* v : {&surface_, &bin_, &impactTime_, &zc_, &tc_, &tClose_, &maxDepth_, &firstClosedT_, &firstClosedLid_}) in.pod(*v);
+  in.pod(collapsed_);
+  in.pod(deepEnough_);
+  in.pod(closedRun_);
+  in.vec(times_);
+  in.vec(heights_);
+}
+
 }  // namespace vibrobed::sim

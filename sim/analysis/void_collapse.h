@@ -3,6 +3,7 @@
 #pragma once
 #include <vector>
 
+#include "sim/archive.h"
 #include "sim/model.h"
 #include "sim/state.h"
 
@@ -41,6 +42,8 @@ class VoidCollapseTracker {
   double collapseTime() const { return tc_; }         // [s] since the impact
   double closeTime() const { return tClose_; }        // t_c,close [s]: since the intruder centre passed z_c (eq. 6.3)
   double maxVoidDepth() const { return maxDepth_; }   // [m]
+  void save(ArchiveWriter& out) const;                // checkpoint (sim/checkpoint.h)
+  void load(ArchiveReader& in);
 
  private:
   double surface_, bin_;
