@@ -94,6 +94,21 @@ bool FrameOutput::done() const {
   return next_ > end_ + tolerance_;
 }
 
+void FrameOutput::resumeAfter(double t, int written) {
+  written_ = written;
+  if (!enabled()) return;
+  if (!options_.phaseLocked && spacing_ <= 0) {  // --frames 1: the one frame is at the run start
+    next_ = std::numeric_limits<double>::infinity();
+    return;
+  }
+  // frame times grow linearly with the index: jump close, then step past t
+  const double step = options_.phaseLocked ? period_ : spacing_;
+  index_ = std::max(index_, (long long)std::floor((t - frameTime(0)) / step) - 1);
+  while (frameTime(index_) <= t + tolerance_) ++index_;
+  next_ = frameTime(index_);
+  if (done()) next_ = std::numeric_limits<double>::infinity();
+}
+
 void FrameOutput::capture(const sim::Model& model, const sim::State& state) {
   assert(gl_ && "capture() needs frames requested (check wantsFrameAt first)");
   gl_->context.makeCurrent();

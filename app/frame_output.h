@@ -46,6 +46,8 @@ class FrameOutput {
   // waits for the last PNG, encodes the movie if asked; returns false (with a message on stderr) when ffmpeg is missing or fails
   bool finish();
   int framesWritten() const { return written_; }
+  // a resumed run (--resume): `written` frames exist already; the next frame is the first after t
+  void resumeAfter(double t, int written);
   std::string framesDir() const { return framesDir_; }
 
  private:

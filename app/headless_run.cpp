@@ -5,9 +5,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <memory>
 
+#include "app/checkpoint_file.h"
 #include "app/commands.h"
 #include "app/run_analysis.h"
 #include "app/run_output.h"
@@ -15,6 +19,7 @@
 #include "app/scene_files.h"
 #include "sim/analysis/bed_stats.h"
 #include "sim/check.h"
+#include "sim/checkpoint.h"
 #include "sim/errors.h"
 #include "sim/gas/flow_solver.h"
 #include "sim/step.h"
@@ -33,6 +38,19 @@ void progress(double t, double end, double wall, bool final) {
   std::fflush(stderr);
 }
 
+// SIGINT / SIGTERM of a checkpointing run: finish the step, write the checkpoint, stop
+volatile std::sig_atomic_t gStopSignal = 0;
+extern "C" void onStopSignal(int signal) { gStopSignal = signal; }
+
+// What the run loop needs beside the simulation and the analyses to go on from a checkpoint.
+struct RunProgress {
+  double runStart = 0;         // [s] state time the first segment started at (frame schedule)
+  double nextOutput = 0;       // [s] next stats.csv row
+  double checkpointEvery = 0;  // [s] simulated time between checkpoints
+  int statsRows = 0;
+  int framesWritten = 0;
+};
+
 }  // namespace
 
 int runHeadless(const RunOptions& opt) {
@@ -44,12 +62,42 @@ int runHeadless(const RunOptions& opt) {
   const std::string out = opt.out.empty() ? "out/" + std::filesystem::path(opt.scene).stem().string() : opt.out;
   std::filesystem::create_directories(out);
 
+  const bool checkpointing = opt.checkpointEvery > 0 || opt.resume;
+  if (checkpointing && opt.piv.enabled)
+    throw std::runtime_error("--piv cannot be combined with --checkpoint-every or --resume: the PIV image pairs of a "
+                             "run are not checkpointed");
+  const std::string checkpointPath = out + "/checkpoint.bin";
+  const std::uint64_t fingerprint = checkpointing ? sceneFingerprint(model.sourcePath, opt.sets) : 0;
+
   sim::Workspace work;
   sim::prepareWorkspace(model, state, work, opt.threads);
-  StatsWriter stats(out + "/stats.csv", model);
   RunAnalysis analysis(model);
   FieldAnalysis field(model);    // [analysis] velocity_field (thesis ch. 3, 5)
   ImpactAnalysis impact(model);  // [intruder] (thesis ch. 6)
+  RunProgress run;
+  run.runStart = std::max(0.0, state.time);
+  run.checkpointEvery = opt.checkpointEvery;
+  double resumeTime = 0;  // [s] where this segment started from the checkpoint (--resume)
+  if (opt.resume) {
+    const std::string payload = readCheckpointFile(checkpointPath, fingerprint);
+    sim::ArchiveReader in(payload);
+    in.tag("RUNP");
+    in.pod(run);
+    sim::loadSimulation(in, model, state, work, opt.threads);
+    analysis.load(in);
+    field.load(in);
+    impact.load(in);
+    if (!in.atEnd()) throw std::runtime_error("--resume: " + checkpointPath + ": unexpected data after the analyses");
+    if (opt.checkpointEvery > 0) run.checkpointEvery = opt.checkpointEvery;
+    resumeTime = state.time;
+    if (state.time >= model.endTime - 0.5 * model.particleTimeStep)
+      throw std::runtime_error("--resume: the checkpoint is at t = " + std::to_string(state.time) + " s, the end time is " +
+                               std::to_string(model.endTime) + " s: give a later --time to run on");
+    std::fprintf(stderr, "vibrobed: resuming from %s at t = %.6g s (step %lld)\n", checkpointPath.c_str(), state.time, state.step);
+  }
+  std::unique_ptr<StatsWriter> statsFile = opt.resume ? std::make_unique<StatsWriter>(out + "/stats.csv", model, run.statsRows)
+                                                      : std::make_unique<StatsWriter>(out + "/stats.csv", model);
+  StatsWriter& stats = *statsFile;
   for (const std::string& n : compiled.notices) std::fprintf(stderr, "vibrobed: notice: %s\n", n.c_str());
   std::fprintf(stderr, "vibrobed run %s: %d particles, dt = %.4g s (K_N = %.3g), %d sub-steps per DT, %s\n",
                model.name.c_str(), state.nParticles, model.particleTimeStep, model.stepsPerContact,
@@ -58,12 +106,39 @@ int runHeadless(const RunOptions& opt) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
   auto wall = [&start]() { return std::chrono::duration<double>(Clock::now() - start).count(); };
-  double nextOutput = 0, nextProgress = 1.0;
+  double& nextOutput = run.nextOutput;
+  double nextProgress = 1.0;
   std::string status = "completed", diagnosis;
   int exitCode = 0;
   const double eps = 0.5 * model.particleTimeStep;
-  FrameOutput frames(opt.frames, model, std::max(0.0, state.time), out);  // no GL unless frames are asked for
+  FrameOutput frames(opt.frames, model, run.runStart, out);  // no GL unless frames are asked for
+  if (opt.resume) frames.resumeAfter(state.time, run.framesWritten);
   PivOutput piv(opt.piv, model, std::max(0.0, state.time), out);  // no GL unless --piv
+  double nextCheckpoint = std::numeric_limits<double>::infinity();
+  auto advanceCheckpoint = [&]() {
+    if (run.checkpointEvery <= 0) return;
+    nextCheckpoint = std::ceil((state.time + eps) / run.checkpointEvery) * run.checkpointEvery;
+    if (nextCheckpoint <= state.time + eps) nextCheckpoint += run.checkpointEvery;
+  };
+  advanceCheckpoint();
+  // the run's progress, the simulation and the analyses (a resumed run goes on bit for bit)
+  auto checkpoint = [&](int statsRows) {
+    run.statsRows = statsRows;
+    run.framesWritten = frames.framesWritten();
+    sim::ArchiveWriter head, simulation, analyses;
+    head.tag("RUNP");
+    head.pod(run);
+    sim::saveSimulation(simulation, state, work);
+    analysis.save(analyses);
+    field.save(analyses);
+    impact.save(analyses);
+    writeCheckpointFile(checkpointPath, fingerprint, head.bytes() + simulation.bytes() + analyses.bytes());
+  };
+  gStopSignal = 0;
+  if (checkpointing) {
+    std::signal(SIGINT, onStopSignal);
+    std::signal(SIGTERM, onStopSignal);
+  }
   try {
     while (state.time < model.endTime - eps) {
       if (frames.wantsFrameAt(state.time)) frames.capture(model, state);
@@ -72,6 +147,18 @@ int runHeadless(const RunOptions& opt) {
         sim::checkState(model, state, work);  // nothing unchecked reaches a file
         stats.writeRow(model, state, work);
         nextOutput += model.outputInterval;
+      }
+      if (checkpointing && (gStopSignal != 0 || state.time >= nextCheckpoint - eps)) {
+        sim::checkState(model, state, work);  // nothing unchecked reaches a checkpoint
+        checkpoint(stats.rows());
+        advanceCheckpoint();
+        if (gStopSignal != 0) {
+          status = "interrupted";
+          diagnosis = std::string("stopped by ") + (gStopSignal == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
+                      std::to_string(state.time) + " s; continue with --resume";
+          exitCode = 128 + gStopSignal;
+          break;
+        }
       }
       sim::step(model, state, work);
       analysis.afterStep(model, state);
@@ -82,15 +169,25 @@ int runHeadless(const RunOptions& opt) {
         nextProgress = wall() + 1.0;
       }
     }
-    sim::checkState(model, state, work);
-    stats.writeRow(model, state, work);
-    if (frames.wantsFrameAt(state.time)) frames.capture(model, state);
-    if (piv.wantsCaptureAt(state.time)) piv.capture(model, state);
-    piv.finish(model);
+    if (status == "completed") {
+      sim::checkState(model, state, work);
+      // the end row; a resumed run drops it again when it falls between the output times
+      const bool endRowOnGrid = state.time >= nextOutput - eps;
+      stats.writeRow(model, state, work);
+      if (endRowOnGrid) nextOutput += model.outputInterval;
+      if (frames.wantsFrameAt(state.time)) frames.capture(model, state);
+      if (piv.wantsCaptureAt(state.time)) piv.capture(model, state);
+      piv.finish(model);
+      if (checkpointing) checkpoint(stats.rows() - (endRowOnGrid ? 0 : 1));  // a later --resume --time T runs on
+    }
   } catch (const sim::Instability& e) {
     status = "unstable";
     diagnosis = e.what();
     exitCode = 3;
+  }
+  if (checkpointing) {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
   }
   const double seconds = wall();
   if (!opt.quiet) progress(state.time, model.endTime, seconds, true);
@@ -109,7 +206,10 @@ int runHeadless(const RunOptions& opt) {
   summary.addRaw("notices", notices + "]");
   summary.add("particles", state.nParticles);
   summary.add("simulated_time", state.time);
-  summary.add("steps", static_cast<long long>(p.steps));
+  if (opt.resume) summary.add("resumed_from", resumeTime);
+  if (checkpointing) summary.add("checkpoint", checkpointPath);
+  summary.add("steps", static_cast<long long>(state.step));
+  summary.add("steps_this_segment", static_cast<long long>(p.steps));
   summary.add("particle_time_step", model.particleTimeStep);
   summary.add("steps_per_contact", model.stepsPerContact);
   summary.add("threads", work.nThreads);
@@ -142,7 +242,7 @@ int runHeadless(const RunOptions& opt) {
   summary.addRaw("profile_seconds", profile + "}");
   summary.add("vibrobed_version", VIBROBED_VERSION);
   summary.write(out + "/summary.json");
-  if (exitCode != 0) std::fprintf(stderr, "vibrobed: %s\nvibrobed: files kept in %s\n", diagnosis.c_str(), out.c_str());
+  if (exitCode != 0 && !diagnosis.empty()) std::fprintf(stderr, "vibrobed: %s\nvibrobed: files kept in %s\n", diagnosis.c_str(), out.c_str());
   else std::fprintf(stderr, "vibrobed: wrote %s/stats.csv (%d rows) and %s/summary.json\n", out.c_str(), stats.rows(), out.c_str());
   return exitCode;
 }
@@ -156,6 +256,11 @@ void registerRunCommand(CLI::App& root, int& exitCode) {
   cmd->add_option("--out", opt->out, "Output folder (default out/<scene>)");
   cmd->add_option("--threads", opt->threads, "OpenMP threads")->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
+  cmd->add_option("--checkpoint-every", opt->checkpointEvery,
+                  "Write OUT/checkpoint.bin every S simulated seconds, at the end and on SIGINT/SIGTERM")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--resume", opt->resume,
+                "Continue from OUT/checkpoint.bin (same scene and --set; --time may be later, --threads may differ)");
   addFrameOptions(*cmd, opt->frames);
   addPivRunOptions(*cmd, opt->piv);
   cmd->callback([opt, &exitCode]() { exitCode = runHeadless(*opt); });

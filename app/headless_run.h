@@ -15,11 +15,14 @@ struct RunOptions {
   std::string out;                   // --out, default out/<scene stem>
   int threads = 2;                   // --threads
   bool quiet = false;                // no progress line
+  double checkpointEvery = 0;        // --checkpoint-every [s] simulated; 0 = no checkpoints
+  bool resume = false;               // --resume from <out>/checkpoint.bin
   FrameOptions frames;               // --frames/--fps/--size/--movie/--phase-locked (app/frame_output.h)
   PivRunOptions piv;                 // --piv, --piv-cycles, ... (app/piv_output.h)
 };
 
-// Returns the process exit code: 0 done, 3 unstable (files complete, diagnosis printed).
+// Returns the process exit code: 0 done, 3 unstable (files complete, diagnosis printed),
+// 128 + signal when SIGINT / SIGTERM stopped a checkpointing run (checkpoint written).
 int runHeadless(const RunOptions& options);
 
 }  // namespace vibrobed::app

@@ -14,16 +14,44 @@
 
 namespace vibrobed::app {
 
+namespace {
+
+std::string statsHeader(const sim::Model& model) {
+  std::string h = "t,box_z,kinetic_energy,rotational_energy,max_overlap_ratio";
+  for (const sim::Species& s : model.species) h += ",mean_height_" + s.name;
+  h += ",h_rel,bed_height,bed_gap,neighbor_rebuilds";
+  if (model.gas.enabled) h += ",gas_mass,gas_mass_change,pressure_iterations,max_mass_defect,bed_pressure_drop";
+  return h;
+}
+
+}  // namespace
+
 StatsWriter::StatsWriter(const std::string& path, const sim::Model& model) {
   file_ = std::fopen(path.c_str(), "w");
   if (!file_) throw std::runtime_error("cannot write " + path);
-  std::fprintf(file_, "t,box_z,kinetic_energy,rotational_energy,max_overlap_ratio");
-  for (const sim::Species& s : model.species) std::fprintf(file_, ",mean_height_%s", s.name.c_str());
-  std::fprintf(file_, ",h_rel,bed_height,bed_gap,neighbor_rebuilds");
-  if (model.gas.enabled)
-    std::fprintf(file_, ",gas_mass,gas_mass_change,pressure_iterations,max_mass_defect,bed_pressure_drop");
-  std::fprintf(file_, "\n");
+  std::fprintf(file_, "%s\n", statsHeader(model).c_str());
   std::fflush(file_);
+}
+
+StatsWriter::StatsWriter(const std::string& path, const sim::Model& model, int keepRows) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("--resume: " + path + " is missing (the checkpoint's run wrote it)");
+  std::string line, kept;
+  int lines = 0;
+  while (lines < keepRows + 1 && std::getline(in, line)) {
+    if (lines == 0 && line != statsHeader(model))
+      throw std::runtime_error("--resume: " + path + " has other columns than this scene writes");
+    kept += line + "\n";
+    ++lines;
+  }
+  in.close();
+  if (lines < keepRows + 1)
+    throw std::runtime_error("--resume: " + path + " has " + std::to_string(std::max(lines - 1, 0)) + " rows, the checkpoint " +
+                             std::to_string(keepRows));
+  writeFileAtomically(path, kept);
+  file_ = std::fopen(path.c_str(), "a");
+  if (!file_) throw std::runtime_error("cannot write " + path);
+  rows_ = keepRows;
 }
 
 StatsWriter::~StatsWriter() {

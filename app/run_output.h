@@ -14,6 +14,9 @@ namespace vibrobed::app {
 class StatsWriter {
  public:
   StatsWriter(const std::string& path, const sim::Model& model);  // throws std::runtime_error
+  // A resumed run: keeps the header and the first keepRows rows of the existing file (the rows
+  // up to the checkpoint; later ones came from the run after it) and appends from there.
+  StatsWriter(const std::string& path, const sim::Model& model, int keepRows);
   ~StatsWriter();
   void writeRow(const sim::Model& model, const sim::State& state, const sim::Workspace& work);
   int rows() const { return rows_; }

@@ -1,0 +1,71 @@
+// DIR/checkpoint.bin (app/checkpoint_file.h).
+#include "app/checkpoint_file.h"
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "app/run_output.h"
+#include "sim/archive.h"
+
+namespace vibrobed::app {
+
+namespace {
+
+constexpr char kMagic[8] = {'V', 'B', 'C', 'K', 'P', 'T', '0', '1'};
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+std::uint64_t sceneFingerprint(const std::string& scenePath, const std::vector<std::string>& sets) {
+  const std::string text = readAll(scenePath);
+  std::uint64_t h = sim::fnv1a(text.data(), text.size());
+  for (const std::string& s : sets) {
+    if (s.rfind("time.end=", 0) == 0) continue;
+    h = sim::fnv1a(s.data(), s.size(), sim::fnv1a("\n", 1, h));
+  }
+  return h;
+}
+
+void writeCheckpointFile(const std::string& path, std::uint64_t fingerprint, const std::string& payload) {
+  sim::ArchiveWriter w;
+  for (char c : kMagic) w.pod(c);
+  w.pod(fingerprint);
+  w.str(payload);
+  w.pod(sim::fnv1a(payload.data(), payload.size()));
+  writeFileAtomically(path, w.bytes());
+}
+
+std::string readCheckpointFile(const std::string& path, std::uint64_t fingerprint) {
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe) throw std::runtime_error("--resume: no checkpoint " + path + " (write one with --checkpoint-every S)");
+  const std::string bytes = readAll(path);
+  try {
+    sim::ArchiveReader r(bytes);
+    char magic[8];
+    for (char& c : magic) r.pod(c);
+    if (std::memcmp(magic, kMagic, sizeof magic) != 0) throw std::runtime_error("not a vibrobed checkpoint (or another format version)");
+    std::uint64_t fp = 0, sum = 0;
+    r.pod(fp);
+    std::string payload;
+    r.str(payload);
+    r.pod(sum);
+    if (!r.atEnd() || sum != sim::fnv1a(payload.data(), payload.size())) throw std::runtime_error("checksum mismatch (corrupt file)");
+    if (fp != fingerprint)
+      throw std::runtime_error("written for another scene file or other --set overrides; resume with the scene and --set "
+                               "options of the run that wrote it (--time, --threads and frame options may differ)");
+    return payload;
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("--resume: " + path + ": " + e.what());
+  }
+}
+
+}  // namespace vibrobed::app

@@ -1,0 +1,209 @@
+// `vibrobed run --checkpoint-every S` / `--resume` through the built binary: a run split in two (and
+// one stopped by SIGTERM) writes the same stats.csv and cycle.csv as the run that never stopped;
+// missing, truncated, corrupt and other-scene checkpoints are refused with a clear error.
+#include <gtest/gtest.h>
+
+#include "support/run_binary.h"
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using Result = vibrobed::test::RunResult;
+using vibrobed::test::readFile;
+
+Result runBinary(const std::string& args) { return vibrobed::test::runBinary(args, "checkpoint_test"); }
+
+const fs::path kDir = fs::temp_directory_path() / "vibrobed_checkpoint_test";
+
+// a frictional bronze/glass bed in air (2-D gas), settled first: the checkpoint carries gas,
+// tangential springs and the cycle averages
+const char* kBed = R"(
+[scene]
+name = "ckpt"
+[box]
+size = [1.1e-3, 0.65e-3, 4e-3]
+[[species]]
+name = "bronze"
+density = 8900
+radius = 55e-6
+radius_sigma = 5e-6
+count = 100
+[[species]]
+name = "glass"
+density = 2525
+radius = 55e-6
+radius_sigma = 5e-6
+count = 300
+[contact]
+friction = 0.2
+[vibration]
+frequency = 55
+gamma = 4
+[gas]
+pressure = 101325
+cells = [4, 1, 12]
+time_step = 2.5e-5
+[packing]
+settle_time = 0.01
+[time]
+end = 0.03
+[output]
+interval = 0.002
+)";
+
+fs::path sceneFile() {
+  return vibrobed::test::writeScene("vibrobed_checkpoint_test", "ckpt.toml", kBed);
+}
+
+std::string runArgs(const fs::path& out) { return "run " + sceneFile().string() + " --quiet --out " + out.string(); }
+
+int countRows(const std::string& csv) {
+  int n = 0;
+  for (char c : csv) n += c == '\n';
+  return n - 1;
+}
+
+// the never-stopped run, once per test binary
+const fs::path& plainRun() {
+  static const fs::path out = [] {
+    const fs::path o = kDir / "plain";
+    fs::remove_all(o);
+    const Result r = runBinary(runArgs(o) + " --threads 1");
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    return o;
+  }();
+  return out;
+}
+
+void expectSameOutputs(const fs::path& resumed) {
+  for (const char* f : {"stats.csv", "cycle.csv"}) {
+    const std::string a = readFile(plainRun() / f), b = readFile(resumed / f);
+    std::printf("%s: %d rows never stopped, %d rows resumed, %s\n", f, countRows(a), countRows(b),
+                a == b ? "identical" : "DIFFERENT");
+    EXPECT_FALSE(a.empty());
+    EXPECT_EQ(a, b) << f;
+  }
+}
+
+}  // namespace
+
+TEST(CheckpointRun, SplitRunMatchesTheRunThatNeverStopped) {
+  const fs::path out = kDir / "split";
+  fs::remove_all(out);
+  // first segment on 2 threads, with checkpoints during settling (t < 0) and the run
+  Result r = runBinary(runArgs(out) + " --threads 2 --time 0.013 --checkpoint-every 0.004");
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.exitCode, 0);
+  EXPECT_TRUE(fs::exists(out / "checkpoint.bin"));
+  std::printf("checkpoint: %.1f kB\n", fs::file_size(out / "checkpoint.bin") / 1e3);
+  // second segment on 1 thread, on to the scene's end
+  r = runBinary(runArgs(out) + " --threads 1 --resume");
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.output.find("resuming from"), std::string::npos);
+  const std::string json = readFile(out / "summary.json");
+  EXPECT_NE(json.find("\"resumed_from\": 0.013"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"status\": \"completed\""), std::string::npos);
+  expectSameOutputs(out);
+  // the end time was reached: resuming again has nothing to do
+  r = runBinary(runArgs(out) + " --resume");
+  std::printf("%s", r.output.c_str());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("end time"), std::string::npos);
+}
+
+TEST(CheckpointRun, SigtermWritesACheckpointAndResumeFinishesTheRun) {
+  const fs::path out = kDir / "sigterm";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string scene = sceneFile().string(), outDir = out.string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string log = (out / "first.log").string();
+    std::freopen(log.c_str(), "w", stderr);
+    execl(VIBROBED_BINARY, VIBROBED_BINARY, "run", scene.c_str(), "--quiet", "--out", outDir.c_str(), "--threads", "1",
+          "--checkpoint-every", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // stop it once the run (t >= 0) has begun: the signal lands between checkpoint times (every 1 s)
+  const auto start = std::chrono::steady_clock::now();
+  while (countRows(readFile(out / "stats.csv")) < 2 && std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  std::printf("%s", readFile(out / "first.log").c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  const std::string json = readFile(out / "summary.json");
+  EXPECT_NE(json.find("\"status\": \"interrupted\""), std::string::npos) << json;
+  EXPECT_NE(json.find("SIGTERM"), std::string::npos);
+  const std::string csv = readFile(out / "stats.csv");
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n');  // only complete rows
+  std::printf("stopped with %d stats rows\n", countRows(csv));
+  ASSERT_LT(countRows(csv), countRows(readFile(plainRun() / "stats.csv"))) << "the run ended before the signal";
+
+  const Result r = runBinary(runArgs(out) + " --threads 2 --resume --checkpoint-every 1");
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.exitCode, 0);
+  expectSameOutputs(out);
+}
+
+TEST(CheckpointRun, RefusesCheckpointsThatDoNotFit) {
+  const fs::path out = kDir / "bad";
+  fs::remove_all(out);
+  Result r = runBinary(runArgs(out) + " --resume");
+  std::printf("missing: %s", r.output.c_str());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("no checkpoint"), std::string::npos);
+
+  r = runBinary(runArgs(out) + " --time 0.004 --checkpoint-every 0.002");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const fs::path file = out / "checkpoint.bin";
+  const std::string good = readFile(file);
+  ASSERT_GT(good.size(), 1000u);
+
+  r = runBinary(runArgs(out) + " --resume --set contact.friction=0.3");
+  std::printf("other --set: %s", r.output.c_str());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("another scene"), std::string::npos);
+
+  std::string bytes = good;
+  bytes[bytes.size() / 2] ^= 0x5a;
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+  r = runBinary(runArgs(out) + " --resume");
+  std::printf("corrupt: %s", r.output.c_str());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("checksum mismatch"), std::string::npos);
+
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << good.substr(0, good.size() / 3);
+  r = runBinary(runArgs(out) + " --resume");
+  std::printf("truncated: %s", r.output.c_str());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("truncated"), std::string::npos);
+
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << "not a checkpoint at all";
+  r = runBinary(runArgs(out) + " --resume");
+  std::printf("foreign: %s", r.output.c_str());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("not a vibrobed checkpoint"), std::string::npos);
+
+  r = runBinary(runArgs(out) + " --checkpoint-every 0.01 --piv");
+  std::printf("with --piv: %s", r.output.c_str());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("--piv cannot be combined"), std::string::npos);
+}
