@@ -324,7 +324,7 @@ TEST(Piv, SpeedWindowsPerSecond) {
     std::printf("[speed] %dx%d single pass: %.0f windows/s per CPU-second on 1 thread (%.0f wall), "
                 "%.0f wall on %d threads\n",
                 window, window, cpu1, wall1, wall2, threads);
-    if (window == 32) EXPECT_GE(cpu1, 20000.0);
+    if (window == 32) { EXPECT_GE(cpu1, 20000.0); }
   }
   omp_set_num_threads(omp_get_num_procs());
 }
