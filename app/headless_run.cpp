@@ -122,7 +122,10 @@ int runHeadless(const RunOptions& opt) {
   };
   advanceCheckpoint();
   // the run's progress, the simulation and the analyses (a resumed run goes on bit for bit)
+  int checkpointsWritten = 0;
+  double checkpointSeconds = 0;  // wall time spent writing them
   auto checkpoint = [&](int statsRows) {
+    const double begin = wall();
     run.statsRows = statsRows;
     run.framesWritten = frames.framesWritten();
     sim::ArchiveWriter head, simulation, analyses;
@@ -133,6 +136,8 @@ int runHeadless(const RunOptions& opt) {
     field.save(analyses);
     impact.save(analyses);
     writeCheckpointFile(checkpointPath, fingerprint, head.bytes() + simulation.bytes() + analyses.bytes());
+    ++checkpointsWritten;
+    checkpointSeconds += wall() - begin;
   };
   gStopSignal = 0;
   if (checkpointing) {
@@ -207,7 +212,11 @@ int runHeadless(const RunOptions& opt) {
   summary.add("particles", state.nParticles);
   summary.add("simulated_time", state.time);
   if (opt.resume) summary.add("resumed_from", resumeTime);
-  if (checkpointing) summary.add("checkpoint", checkpointPath);
+  if (checkpointing) {
+    summary.add("checkpoint", checkpointPath);
+    summary.add("checkpoints_written", checkpointsWritten);
+    summary.add("checkpoint_seconds", checkpointSeconds);
+  }
   summary.add("steps", static_cast<long long>(state.step));
   summary.add("steps_this_segment", static_cast<long long>(p.steps));
   summary.add("particle_time_step", model.particleTimeStep);

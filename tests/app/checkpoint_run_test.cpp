@@ -107,6 +107,9 @@ TEST(CheckpointRun, SplitRunMatchesTheRunThatNeverStopped) {
   std::printf("%s", r.output.c_str());
   ASSERT_EQ(r.exitCode, 0);
   EXPECT_TRUE(fs::exists(out / "checkpoint.bin"));
+  // t = -0.008, -0.004, 0, 0.004, 0.008, 0.012 and the end
+  EXPECT_NE(readFile(out / "summary.json").find("\"checkpoints_written\": 7"), std::string::npos)
+      << readFile(out / "summary.json");
   std::printf("checkpoint: %.1f kB\n", fs::file_size(out / "checkpoint.bin") / 1e3);
   // second segment on 1 thread, on to the scene's end
   r = runBinary(runArgs(out) + " --threads 1 --resume");
