@@ -154,6 +154,8 @@ TEST(CheckpointRun, SigtermWritesACheckpointAndResumeFinishesTheRun) {
   const std::string json = readFile(out / "summary.json");
   EXPECT_NE(json.find("\"status\": \"interrupted\""), std::string::npos) << json;
   EXPECT_NE(json.find("SIGTERM"), std::string::npos);
+  EXPECT_NE(json.find("\"classification\""), std::string::npos);  // the analyses of the run so far
+  EXPECT_TRUE(fs::exists(out / "profile.csv"));
   const std::string csv = readFile(out / "stats.csv");
   ASSERT_FALSE(csv.empty());
   EXPECT_EQ(csv.back(), '\n');  // only complete rows
