@@ -67,6 +67,9 @@ class ArchiveReader {
     pos_ += n;
   }
   void tag(const char (&name)[5]);  // throws CheckpointError when the next section is another
+  bool nextTagIs(const char (&name)[5]) const {
+    return bytes_.size() - pos_ >= 4 && std::memcmp(bytes_.data() + pos_, name, 4) == 0;
+  }
   bool atEnd() const { return pos_ == bytes_.size(); }
 
  private:

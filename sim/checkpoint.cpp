@@ -134,7 +134,8 @@ void loadSimulation(ArchiveReader& in, const Model& model, State& state, Workspa
   for (int s : loaded.species)
     if (s < 0 || s >= model.nSpecies) throw CheckpointError("checkpoint: a particle of an unknown species (another scene)");
   const GasState& g = loaded.gas;
-  const size_t cells = model.gas.enabled ? static_cast<size_t>(model.gas.nCells()) : 0;
+  // a gas switched off by the controls keeps its grid for a later change (applyControls)
+  const size_t cells = g.voidFraction.empty() && !model.gas.enabled ? 0 : static_cast<size_t>(model.gas.nCells());
   if (g.voidFraction.size() != cells || g.pressure.size() != cells || g.density.size() != cells ||
       !emptyOr(g.dragCoefficient, n) || !emptyOr(g.couplingPosition, n) || !emptyOr(g.couplingVelocity, n) ||
       !emptyOr(g.particleForce, n) || !emptyOr(g.particleDrag, n))

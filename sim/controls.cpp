@@ -69,7 +69,9 @@ std::vector<std::string> applyControls(const Controls& c, Model& model, State& s
 
   Model next = model;
   Vibration& v = next.vibration;
-  if (c.frequency != now.frequency && c.frequency > 0 && now.frequency > 0 && state.time > v.startTime) {
+  if (std::isfinite(c.startTime)) {
+    v.startTime = c.startTime;  // a saved state's phase (GuiSession::loadState)
+  } else if (c.frequency != now.frequency && c.frequency > 0 && now.frequency > 0 && state.time > v.startTime) {
     // keep the phase omega (t - t0) continuous: the plate does not jump in its cycle
     v.startTime = state.time - (state.time - v.startTime) * now.frequency / c.frequency;
   }

@@ -1,6 +1,7 @@
 // Controls: the values the GUI sliders and scripts change on a running simulation, and
 // applyControls, the only way a running Model changes (STYLE.md §8); it re-derives and re-checks.
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,9 @@ struct Controls {
   double restitution = 1;      // e_n of every pair and wall [-], eq. 2.6
   double normalStiffness = 0;  // k_n of every pair and wall [N/m], eq. 2.2
   double gasPressure = 0;      // ambient gas pressure [Pa], 0 = vacuum (needs the gas solver)
+  // [s] when finite: the vibration's start t_0 (eq. 2.22) is set to it instead of being shifted to
+  // keep the phase continuous (a saved state's phase); currentControls leaves it NaN
+  double startTime = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The controls as the model has them now (pair (0, 0) and wall pair 0 stand for all).
