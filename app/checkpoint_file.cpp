@@ -44,13 +44,16 @@ void writeCheckpointFile(const std::string& path, std::uint64_t fingerprint, con
   writeFileAtomically(path, w.bytes());
 }
 
-std::string readCheckpointFile(const std::string& path, std::uint64_t fingerprint) {
+std::string readCheckpointFile(const std::string& path, std::uint64_t fingerprint, const std::string& context) {
   std::ifstream probe(path, std::ios::binary);
-  if (!probe) throw std::runtime_error("--resume: no checkpoint " + path + " (write one with --checkpoint-every S)");
+  if (!probe)
+    throw std::runtime_error(context + ": no checkpoint " + path +
+                             " (`vibrobed run --checkpoint-every S` or the GUI's Save state writes one)");
   const std::string bytes = readAll(path);
   try {
     sim::ArchiveReader r(bytes);
     char magic[8];
+    if (bytes.size() < sizeof magic) throw std::runtime_error("not a vibrobed checkpoint (" + std::to_string(bytes.size()) + " bytes)");
     for (char& c : magic) r.pod(c);
     if (std::memcmp(magic, kMagic, sizeof magic) != 0) throw std::runtime_error("not a vibrobed checkpoint (or another format version)");
     std::uint64_t fp = 0, sum = 0;
@@ -64,7 +67,7 @@ std::string readCheckpointFile(const std::string& path, std::uint64_t fingerprin
                                "options of the run that wrote it (--time, --threads and frame options may differ)");
     return payload;
   } catch (const std::runtime_error& e) {
-    throw std::runtime_error("--resume: " + path + ": " + e.what());
+    throw std::runtime_error(context + ": " + path + ": " + e.what());
   }
 }
 

@@ -80,11 +80,38 @@ void handleMouse(GuiSession& s) {
   }
 }
 
+// --state FILE: throws (the caller reports it) when the file does not fit the scene
+void loadStartState(GuiSession& s, const std::string& path) {
+  s.loadState(path);
+  std::fprintf(stderr, "vibrobed gui: loaded the state %s at t = %.6g s\n", path.c_str(), s.state.time);
+}
+
+// Save state / Load state requested by the panel or a script; failures go to the panel and stderr
+void handleStateRequests(GuiSession& s) {
+  const auto attempt = [&s](std::string& request, bool save) {
+    if (request.empty()) return;
+    try {
+      if (save) s.saveState(request);
+      else s.loadState(request);
+      char text[512];
+      std::snprintf(text, sizeof text, "%s %s at t = %.6g s", save ? "saved" : "loaded", request.c_str(), s.state.time);
+      s.stateMessage = text;
+    } catch (const std::exception& e) {
+      s.stateMessage = std::string(save ? "save state: " : "") + e.what();
+    }
+    std::fprintf(stderr, "vibrobed gui: %s\n", s.stateMessage.c_str());
+    request.clear();
+  };
+  attempt(s.saveStateRequested, true);
+  attempt(s.loadStateRequested, false);
+}
+
 int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
   GuiSession s;
   s.threads = opt.threads;
   s.sets = opt.sets;
   s.load(resolveScenePath(opt.scene), opt.sets);
+  if (!opt.state.empty()) loadStartState(s, opt.state);
 
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -130,6 +157,7 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
         s.loadRequested.clear();
       }
       if (s.resetRequested) s.reset(), s.resetRequested = false;
+      handleStateRequests(s);
       s.applyPending();
       s.advance();
       if (s.frame % 4 == 0) s.sample();
@@ -172,12 +200,15 @@ int runWindow(const GuiOptions& opt, render::GlfwWindow& window) {
 
 // The no-display fallback: a short run of the scene with PNG frames and a movie (if ffmpeg).
 int runHeadlessDemo(const GuiOptions& opt) {
-  sim::Compiled c = loadAndCompile(opt.scene, opt.sets);
-  sim::Model& model = c.model;
-  sim::State& state = c.state;
+  GuiSession session;  // the GUI's load path, so that --state works here too
+  session.threads = opt.threads;
+  session.sets = opt.sets;
+  session.load(resolveScenePath(opt.scene), opt.sets);
+  if (!opt.state.empty()) loadStartState(session, opt.state);
+  sim::Model& model = session.model;
+  sim::State& state = session.state;
+  sim::Workspace& work = session.work;
   model.endTime = state.time + opt.demoTime;
-  sim::Workspace work;
-  sim::prepareWorkspace(model, state, work, opt.threads);
   FrameOptions frames;
   frames.frames = 60;
   frames.width = 960, frames.height = 540;
@@ -225,6 +256,8 @@ void registerGuiCommand(CLI::App& root, int& exitCode) {
   cmd->add_option("--script", opt->script,
                   "Commands separated by ';' or a file of them: set frequency 60; step 10; screenshot a.png; wait 5; until 0.5; quit");
   cmd->add_option("--threads", opt->threads, "OpenMP threads")->check(CLI::Range(1, 256));
+  cmd->add_option("--state", opt->state,
+                  "Start from a state saved by the GUI (Save state) or a `vibrobed run` checkpoint of the same scene and --set");
   cmd->add_option_function<std::string>(
       "--size",
       [opt](const std::string& s) {

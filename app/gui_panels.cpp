@@ -33,6 +33,14 @@ void scenePanel(GuiSession& s) {
   if (ImGui::Button("Step (s)")) s.singleSteps += 1;
   ImGui::SameLine();
   if (ImGui::Button("Reset (r)")) s.resetRequested = true;
+  // a prepared state (a long `vibrobed run --checkpoint-every` of this scene, or one saved here)
+  char file[512];
+  std::snprintf(file, sizeof file, "%s", s.stateFile.c_str());
+  if (ImGui::InputText("state file", file, sizeof file)) s.stateFile = file;
+  if (ImGui::Button("Save state")) s.saveStateRequested = s.stateFile;
+  ImGui::SameLine();
+  if (ImGui::Button("Load state")) s.loadStateRequested = s.stateFile;
+  if (!s.stateMessage.empty()) ImGui::TextWrapped("%s", s.stateMessage.c_str());
   ImGui::SliderInt("steps/frame", &s.stepsPerFrame, 0, 200, s.stepsPerFrame == 0 ? "real-time budget" : "%d");
   if (s.stepsPerFrame == 0) ImGui::SliderFloat("budget [ms]", &s.budgetMs, 1, 200, "%.0f");
   if (ImGui::Button("Screenshot")) {

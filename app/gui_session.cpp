@@ -5,10 +5,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
+#include "app/checkpoint_file.h"
 #include "app/scene_files.h"
+#include "sim/archive.h"
+#include "sim/checkpoint.h"
 #include "sim/analysis/bed_stats.h"
 #include "sim/errors.h"
 #include "sim/step.h"
@@ -27,6 +31,7 @@ void GuiSession::load(const std::string& path, const std::vector<std::string>& o
   sim::Compiled compiled = loadAndCompile(path, overrides);
   scenePath = path;
   model = std::move(compiled.model);
+  sceneModel = model;
   state = std::move(compiled.state);
   sim::prepareWorkspace(model, state, work, threads);
   pending = sim::currentControls(model);
@@ -40,6 +45,58 @@ void GuiSession::load(const std::string& path, const std::vector<std::string>& o
   resetBoxMm = {float(model.box.size.x * 1e3), float(model.box.size.y * 1e3), float(model.box.size.z * 1e3)};
   hRel = bedHeight = gap = Series{};
   if (view.clipOffset == 0) view.clipOffset = 0.5 * model.box.size.y;
+}
+
+void GuiSession::saveState(const std::string& path) {
+  applyPending();  // the controls the state runs with
+  sim::Controls c = sim::currentControls(model);
+  c.startTime = model.vibration.startTime;
+  sim::ArchiveWriter out;
+  out.tag("GUIS");
+  out.pod(c);
+  sim::saveSimulation(out, state, work);
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  writeCheckpointFile(path, sceneFingerprint(model.sourcePath, sets), out.bytes());
+}
+
+void GuiSession::loadState(const std::string& path) {
+  const std::string payload = readCheckpointFile(path, sceneFingerprint(model.sourcePath, sets), "load state");
+  sim::ArchiveReader in(payload);
+  // the model as the scene gave it, then the saved controls, then the saved simulation (the
+  // session's state stands in until then: same scene and --set, so the same particles and grid)
+  sim::Model m = sceneModel;
+  sim::State st = state;
+  std::vector<std::string> notices;
+  try {
+    if (in.nextTagIs("GUIS")) {
+      in.tag("GUIS");
+      sim::Controls c;
+      in.pod(c);
+      notices = sim::applyControls(c, m, st);
+    } else {
+      in.tag("RUNP");  // a `vibrobed run` checkpoint: the scene's controls; its analyses are not needed
+      RunProgress progress;
+      in.pod(progress);
+    }
+    sim::Workspace loaded;
+    loaded.profile = work.profile;
+    sim::loadSimulation(in, m, st, loaded, threads);
+    model = std::move(m);
+    state = std::move(st);
+    work = std::move(loaded);
+  } catch (const sim::SceneError& e) {
+    throw std::runtime_error("load state: " + path + ": its controls: " + e.what());
+  } catch (const sim::CheckpointError& e) {
+    throw std::runtime_error("load state: " + path + ": " + e.what());
+  }
+  pending = sim::currentControls(model);
+  pendingChanged = false;
+  heldGamma = model.vibration.gamma(-model.gravity.z);
+  controlError.clear();
+  controlNotice = joinNotices(notices);
+  banner.clear();
+  hRel = bedHeight = gap = Series{};
 }
 
 std::vector<std::string> GuiSession::resetOverrides() const {
@@ -184,11 +241,14 @@ int runGuiCommand(GuiSession& s, const std::string& line) {
   } else if (verb == "screenshot") {
     if (a.empty()) throw std::runtime_error("'" + line + "': screenshot FILE.png");
     s.screenshotRequested = a;
+  } else if (verb == "save_state" || verb == "load_state") {
+    if (a.empty()) throw std::runtime_error("'" + line + "': " + verb + " FILE");
+    (verb == "save_state" ? s.saveStateRequested : s.loadStateRequested) = a;
   } else if (verb == "wait") return std::max(0, int(number(a)));
   else if (verb == "until") s.untilTime = number(a);  // the script goes on once the simulated time reaches T
   else if (verb == "quit") s.quitRequested = true;
   else throw std::runtime_error("unknown script command '" + verb + "' (set hold_gamma play pause step reset "
-                                "steps_per_frame color camera arrows clip screenshot wait until quit)");
+                                "steps_per_frame color camera arrows clip screenshot save_state load_state wait until quit)");
   return 0;
 }
 

@@ -20,6 +20,7 @@ struct GuiOptions {
   int frames = 0;                  // run N frames, then screenshot (if asked) and exit
   std::string screenshot;          // PNG of the window at the end
   std::string script;              // commands (or a file of them), see runGuiCommand
+  std::string state;               // start from this saved state or `vibrobed run` checkpoint
   int threads = 1;                 // llvmpipe shares the cores: OpenMP barriers spin against it
   int width = 1280, height = 800;
   double demoTime = 0.5;            // headless fallback: simulated seconds of the demo (the default bed segregates by then)
@@ -45,6 +46,7 @@ struct GuiSession {
   int threads = 2;
 
   sim::Model model;
+  sim::Model sceneModel;                // the model as loaded, before any control change (loadState)
   sim::State state;
   sim::Workspace work;
 
@@ -75,6 +77,10 @@ struct GuiSession {
   // actions requested by panels or the script, done by the loop
   bool resetRequested = false;
   std::string loadRequested;            // scene path to load
+  std::string stateFile = "out/gui_state.bin";  // Save state / Load state (panel text field)
+  std::string saveStateRequested;       // path: the loop saves the state there
+  std::string loadStateRequested;       // path: the loop loads the state from there
+  std::string stateMessage;             // the last save / load, for the panel
   std::string screenshotRequested;      // PNG path
   bool recording = false;
   int recordFrame = 0;
@@ -84,6 +90,12 @@ struct GuiSession {
 
   void load(const std::string& path, const std::vector<std::string>& overrides);
   void reset();
+  // The session's simulation and controls (vibration phase included) as a checkpoint file of the
+  // scene and --set of this session; loadState also takes a `vibrobed run` checkpoint of them (its
+  // controls are the scene's). A run resumed from a saved state continues bit for bit. Both throw
+  // std::runtime_error naming the problem; a failed load leaves the session as it was.
+  void saveState(const std::string& path);
+  void loadState(const std::string& path);
   void applyPending();                  // applyControls + Workspace rebuild, errors to controlError
   void advance();                       // steps within the budget (or single steps), catches Instability
   void sample();                        // bed statistics into the plots

@@ -42,15 +42,6 @@ void progress(double t, double end, double wall, bool final) {
 volatile std::sig_atomic_t gStopSignal = 0;
 extern "C" void onStopSignal(int signal) { gStopSignal = signal; }
 
-// What the run loop needs beside the simulation and the analyses to go on from a checkpoint.
-struct RunProgress {
-  double runStart = 0;         // [s] state time the first segment started at (frame schedule)
-  double nextOutput = 0;       // [s] next stats.csv row
-  double checkpointEvery = 0;  // [s] simulated time between checkpoints
-  int statsRows = 0;
-  int framesWritten = 0;
-};
-
 }  // namespace
 
 int runHeadless(const RunOptions& opt) {
@@ -79,7 +70,7 @@ int runHeadless(const RunOptions& opt) {
   run.checkpointEvery = opt.checkpointEvery;
   double resumeTime = 0;  // [s] where this segment started from the checkpoint (--resume)
   if (opt.resume) {
-    const std::string payload = readCheckpointFile(checkpointPath, fingerprint);
+    const std::string payload = readCheckpointFile(checkpointPath, fingerprint, "--resume");
     sim::ArchiveReader in(payload);
     in.tag("RUNP");
     in.pod(run);

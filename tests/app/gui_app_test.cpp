@@ -97,6 +97,43 @@ TEST(GuiAppTest, ScriptWaitsForSimulatedTime) {
   EXPECT_LT(simulated, 0.05);  // stops soon after, not at the end of the run
 }
 
+TEST(GuiAppTest, SaveStateAndLoadStateFromTheScriptAndTheCommandLine) {
+  if (!haveXvfb()) GTEST_FAIL() << "xvfb-run is not installed (test.sh installs xvfb)";
+  const fs::path dir = writeScene("state");
+  const fs::path state = dir / "saved" / "state.bin";
+  const std::string gui = "xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(VIBROBED_BINARY) + " gui '" +
+                          (dir / "scene.toml").string() + "' --size 800x600 ";
+  // save after a few steps, step on, load it back: the time returns to the saved one
+  std::string command = gui + "--script 'pause; step 3; wait 2; save_state " + state.string() +
+                        "; wait 1; step 4; wait 2; load_state " + state.string() + "; wait 2; quit' > '" +
+                        (dir / "log.txt").string() + "' 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << std::ifstream(dir / "log.txt").rdbuf();
+  std::stringstream log;
+  log << std::ifstream(dir / "log.txt").rdbuf();
+  std::printf("%s", log.str().c_str());
+  const size_t saved = log.str().find("vibrobed gui: saved ");
+  const size_t loaded = log.str().find("vibrobed gui: loaded ");
+  ASSERT_NE(saved, std::string::npos);
+  ASSERT_NE(loaded, std::string::npos);
+  const auto timeAfter = [&](size_t from) { return std::atof(log.str().c_str() + log.str().find("at t = ", from) + 7); };
+  EXPECT_EQ(timeAfter(saved), timeAfter(loaded));
+  EXPECT_TRUE(fs::exists(state));
+
+  // --state: the window starts from it; a file that is not a state is refused with the reason
+  command = gui + "--state '" + state.string() + "' --frames 3 > '" + (dir / "log2.txt").string() + "' 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << std::ifstream(dir / "log2.txt").rdbuf();
+  std::stringstream log2;
+  log2 << std::ifstream(dir / "log2.txt").rdbuf();
+  EXPECT_NE(log2.str().find("loaded the state"), std::string::npos) << log2.str();
+  std::ofstream(dir / "junk.bin") << "junk";
+  command = gui + "--state '" + (dir / "junk.bin").string() + "' --frames 3 > '" + (dir / "log3.txt").string() + "' 2>&1";
+  EXPECT_NE(std::system(command.c_str()), 0);
+  std::stringstream log3;
+  log3 << std::ifstream(dir / "log3.txt").rdbuf();
+  std::printf("%s", log3.str().c_str());
+  EXPECT_NE(log3.str().find("not a vibrobed checkpoint"), std::string::npos) << log3.str();
+}
+
 TEST(GuiAppTest, WithoutADisplayRendersAHeadlessDemo) {
   const fs::path dir = writeScene("nodisplay");
   const std::string command = "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(VIBROBED_BINARY) + " gui '" +

@@ -1,0 +1,130 @@
+// GuiSession::saveState / loadState (the GUI's Save state / Load state and `gui --state`): a saved
+// session with changed sliders continues bit for bit in a new session, a `vibrobed run` checkpoint
+// loads, and a state of another scene is refused with the session left as it was.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "app/gui_session.h"
+#include "sim/step.h"
+#include "support/run_binary.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace vibrobed;
+
+// bronze/glass in air, frictional, settled: gas, springs and the vibration phase all carry over
+const char* kBed = R"(
+[scene]
+name = "gui state"
+[box]
+size = [1.1e-3, 0.65e-3, 4e-3]
+[[species]]
+name = "bronze"
+density = 8900
+radius = 55e-6
+radius_sigma = 5e-6
+count = 100
+[[species]]
+name = "glass"
+density = 2525
+radius = 55e-6
+radius_sigma = 5e-6
+count = 300
+[contact]
+friction = 0.2
+[vibration]
+frequency = 55
+gamma = 4
+[gas]
+pressure = 101325
+cells = [4, 1, 12]
+time_step = 2.5e-5
+[packing]
+settle_time = 0.005
+[time]
+end = 0.03
+)";
+
+fs::path sceneFile() { return test::writeScene("vibrobed_gui_state_test", "bed.toml", kBed); }
+const fs::path kDir = fs::temp_directory_path() / "vibrobed_gui_state_test";
+
+void stepN(app::GuiSession& s, int n) {
+  for (int k = 0; k < n; ++k) sim::step(s.model, s.state, s.work);
+}
+
+}  // namespace
+
+TEST(GuiState, SavedSessionWithChangedControlsContinuesBitForBit) {
+  app::GuiSession a;
+  a.threads = 1;
+  a.load(sceneFile().string(), {});
+  stepN(a, 3000);  // into the vibration
+  // the sliders: frequency (the phase is kept continuous, t_0 moves), friction, pressure
+  a.pending.frequency = 70;
+  a.pending.friction = 0.4;
+  a.pending.gasPressure = 50000;
+  a.pendingChanged = true;
+  a.applyPending();
+  ASSERT_TRUE(a.controlError.empty()) << a.controlError;
+  stepN(a, 1500);
+  const fs::path file = kDir / "state.bin";
+  a.saveState(file.string());
+  const double savedAt = a.state.time;
+  stepN(a, 1200);
+
+  app::GuiSession b;
+  b.threads = 2;  // another thread count
+  b.load(sceneFile().string(), {});
+  b.loadState(file.string());
+  EXPECT_DOUBLE_EQ(b.model.vibration.frequency, 70);
+  EXPECT_DOUBLE_EQ(b.model.vibration.startTime, a.model.vibration.startTime);
+  EXPECT_DOUBLE_EQ(b.pending.friction, 0.4);
+  EXPECT_DOUBLE_EQ(b.model.gas.initialPressure, 50000);
+  stepN(b, 1200);
+  std::printf("GUI state (%.1f kB) at t = %.6f s, f = 70 Hz, mu = 0.4, p = 0.5 bar: hash after 1200 more steps "
+              "%016llx (never stopped) / %016llx (loaded, 2 threads)\n",
+              fs::file_size(file) / 1e3, savedAt, sim::stateHash(a.state),
+              sim::stateHash(b.state));
+  EXPECT_EQ(sim::stateHash(a.state), sim::stateHash(b.state));
+  EXPECT_EQ(a.state.time, b.state.time);
+}
+
+TEST(GuiState, LoadsARunCheckpointAndRefusesAnotherScene) {
+  const fs::path out = kDir / "run";
+  fs::remove_all(out);
+  const test::RunResult r = test::runBinary(
+      "run " + sceneFile().string() + " --quiet --time 0.01 --checkpoint-every 0.005 --out " + out.string(), "gui_state");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+
+  app::GuiSession s;
+  s.threads = 1;
+  s.load(sceneFile().string(), {});
+  s.loadState((out / "checkpoint.bin").string());
+  std::printf("run checkpoint loaded at t = %.6f s, step %lld\n", s.state.time, s.state.step);
+  EXPECT_NEAR(s.state.time, 0.01, 1e-9);
+  EXPECT_DOUBLE_EQ(s.model.vibration.frequency, 55);
+  stepN(s, 100);
+  EXPECT_GT(s.state.time, 0.01);
+
+  // the same file in a session of the scene with other overrides: refused, nothing changed
+  app::GuiSession other;
+  other.threads = 1;
+  other.sets = {"species[1].count=250"};
+  other.load(sceneFile().string(), other.sets);
+  const double t = other.state.time;
+  try {
+    other.loadState((out / "checkpoint.bin").string());
+    ADD_FAILURE() << "a checkpoint of other overrides was loaded";
+  } catch (const std::runtime_error& e) {
+    std::printf("other --set: %s\n", e.what());
+    EXPECT_NE(std::string(e.what()).find("another scene"), std::string::npos);
+  }
+  EXPECT_EQ(other.state.time, t);
+  EXPECT_EQ(other.state.nParticles, 350);
+}
