@@ -188,7 +188,7 @@ int runHeadless(const RunOptions& opt) {
   const double seconds = wall();
   if (!opt.quiet) progress(state.time, model.endTime, seconds, true);
   if (!frames.finish() && exitCode == 0) exitCode = 1;
-  if (frames.framesWritten() > 0) std::fprintf(stderr, "vibrobed: %d frames in %s\n", frames.framesWritten(), frames.framesDir().c_str());
+  if (frames.framesWritten() > 0 && !frames.framesDir().empty()) std::fprintf(stderr, "vibrobed: %d frames in %s\n", frames.framesWritten(), frames.framesDir().c_str());
 
   const sim::Profile& p = work.profile;
   const double particleSteps = static_cast<double>(p.steps) * state.nParticles;
