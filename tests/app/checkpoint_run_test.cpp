@@ -3,6 +3,7 @@
 // missing, truncated, corrupt and other-scene checkpoints are refused with a clear error.
 #include <gtest/gtest.h>
 
+#include "support/beds.h"
 #include "support/run_binary.h"
 
 #include <chrono>
@@ -29,39 +30,7 @@ const fs::path kDir = fs::temp_directory_path() / "vibrobed_checkpoint_test";
 
 // a frictional bronze/glass bed in air (2-D gas), settled first: the checkpoint carries gas,
 // tangential springs and the cycle averages
-const char* kBed = R"(
-[scene]
-name = "ckpt"
-[box]
-size = [1.1e-3, 0.65e-3, 4e-3]
-[[species]]
-name = "bronze"
-density = 8900
-radius = 55e-6
-radius_sigma = 5e-6
-count = 100
-[[species]]
-name = "glass"
-density = 2525
-radius = 55e-6
-radius_sigma = 5e-6
-count = 300
-[contact]
-friction = 0.2
-[vibration]
-frequency = 55
-gamma = 4
-[gas]
-pressure = 101325
-cells = [4, 1, 12]
-time_step = 2.5e-5
-[packing]
-settle_time = 0.01
-[time]
-end = 0.03
-[output]
-interval = 0.002
-)";
+const std::string kBed = vibrobed::test::frictionalBedInAir("ckpt", "0.01") + "[output]\ninterval = 0.002\n";
 
 fs::path sceneFile() {
   return vibrobed::test::writeScene("vibrobed_checkpoint_test", "ckpt.toml", kBed);

@@ -11,6 +11,7 @@
 
 #include "app/gui_session.h"
 #include "sim/step.h"
+#include "support/beds.h"
 #include "support/run_binary.h"
 
 namespace {
@@ -19,37 +20,7 @@ namespace fs = std::filesystem;
 using namespace vibrobed;
 
 // bronze/glass in air, frictional, settled: gas, springs and the vibration phase all carry over
-const char* kBed = R"(
-[scene]
-name = "gui state"
-[box]
-size = [1.1e-3, 0.65e-3, 4e-3]
-[[species]]
-name = "bronze"
-density = 8900
-radius = 55e-6
-radius_sigma = 5e-6
-count = 100
-[[species]]
-name = "glass"
-density = 2525
-radius = 55e-6
-radius_sigma = 5e-6
-count = 300
-[contact]
-friction = 0.2
-[vibration]
-frequency = 55
-gamma = 4
-[gas]
-pressure = 101325
-cells = [4, 1, 12]
-time_step = 2.5e-5
-[packing]
-settle_time = 0.005
-[time]
-end = 0.03
-)";
+const std::string kBed = vibrobed::test::frictionalBedInAir("gui state", "0.005");
 
 fs::path sceneFile() { return test::writeScene("vibrobed_gui_state_test", "bed.toml", kBed); }
 const fs::path kDir = fs::temp_directory_path() / "vibrobed_gui_state_test";
