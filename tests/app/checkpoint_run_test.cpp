@@ -5,6 +5,7 @@
 
 #include "support/beds.h"
 #include "support/run_binary.h"
+#include "support/temp_folders.h"
 
 #include <chrono>
 #include <csignal>
@@ -26,14 +27,18 @@ using vibrobed::test::readFile;
 
 Result runBinary(const std::string& args) { return vibrobed::test::runBinary(args, "checkpoint_test"); }
 
-const fs::path kDir = fs::temp_directory_path() / "vibrobed_checkpoint_test";
+// one folder per process: ctest runs the tests of this file as parallel processes
+const std::string kFolder = "vibrobed_checkpoint_test_" + std::to_string(::getpid());
+const fs::path kDir = fs::temp_directory_path() / kFolder;
 
 // a frictional bronze/glass bed in air (2-D gas), settled first: the checkpoint carries gas,
 // tangential springs and the cycle averages
 const std::string kBed = vibrobed::test::frictionalBedInAir("ckpt", "0.01") + "[output]\ninterval = 0.002\n";
 
 fs::path sceneFile() {
-  return vibrobed::test::writeScene("vibrobed_checkpoint_test", "ckpt.toml", kBed);
+  static const bool removedAtExit = (vibrobed::test::tempFolders().paths.push_back(kDir), true);
+  (void)removedAtExit;
+  return vibrobed::test::writeScene(kFolder, "ckpt.toml", kBed);
 }
 
 std::string runArgs(const fs::path& out) { return "run " + sceneFile().string() + " --quiet --out " + out.string(); }

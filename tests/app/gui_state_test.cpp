@@ -9,10 +9,13 @@
 #include <stdexcept>
 #include <string>
 
+#include <unistd.h>
+
 #include "app/gui_session.h"
 #include "sim/step.h"
 #include "support/beds.h"
 #include "support/run_binary.h"
+#include "support/temp_folders.h"
 
 namespace {
 
@@ -22,8 +25,15 @@ using namespace vibrobed;
 // bronze/glass in air, frictional, settled: gas, springs and the vibration phase all carry over
 const std::string kBed = vibrobed::test::frictionalBedInAir("gui state", "0.005");
 
-fs::path sceneFile() { return test::writeScene("vibrobed_gui_state_test", "bed.toml", kBed); }
-const fs::path kDir = fs::temp_directory_path() / "vibrobed_gui_state_test";
+// one folder per process: ctest runs the tests of this file as parallel processes
+const std::string kFolder = "vibrobed_gui_state_test_" + std::to_string(::getpid());
+const fs::path kDir = fs::temp_directory_path() / kFolder;
+
+fs::path sceneFile() {
+  static const bool removedAtExit = (test::tempFolders().paths.push_back(kDir), true);
+  (void)removedAtExit;
+  return test::writeScene(kFolder, "bed.toml", kBed);
+}
 
 void stepN(app::GuiSession& s, int n) {
   for (int k = 0; k < n; ++k) sim::step(s.model, s.state, s.work);
