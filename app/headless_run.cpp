@@ -38,9 +38,17 @@ void progress(double t, double end, double wall, bool final) {
   std::fflush(stderr);
 }
 
-// SIGINT / SIGTERM of a checkpointing run: finish the step, write the checkpoint, stop
+// SIGINT / SIGTERM: finish the step, write the checkpoint (if the run keeps one), the summary and the
+// analyses so far, stop. A second signal while that runs ends the process at once.
 volatile std::sig_atomic_t gStopSignal = 0;
-extern "C" void onStopSignal(int signal) { gStopSignal = signal; }
+extern "C" void onStopSignal(int signal) {
+  if (gStopSignal != 0) {
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+    return;
+  }
+  gStopSignal = signal;
+}
 
 }  // namespace
 
@@ -131,10 +139,15 @@ int runHeadless(const RunOptions& opt) {
     checkpointSeconds += wall() - begin;
   };
   gStopSignal = 0;
-  if (checkpointing) {
-    std::signal(SIGINT, onStopSignal);
-    std::signal(SIGTERM, onStopSignal);
-  }
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
+  const auto stopBySignal = [&] {
+    status = "interrupted";
+    diagnosis = std::string("stopped by ") + (gStopSignal == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
+                std::to_string(state.time) + " s; " +
+                (checkpointing ? "continue with --resume" : "no checkpoint (--checkpoint-every S makes a run resumable)");
+    exitCode = 128 + gStopSignal;
+  };
   try {
     while (state.time < model.endTime - eps) {
       if (frames.wantsFrameAt(state.time)) frames.capture(model, state);
@@ -149,12 +162,14 @@ int runHeadless(const RunOptions& opt) {
         checkpoint(stats.rows());
         advanceCheckpoint();
         if (gStopSignal != 0) {
-          status = "interrupted";
-          diagnosis = std::string("stopped by ") + (gStopSignal == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
-                      std::to_string(state.time) + " s; continue with --resume";
-          exitCode = 128 + gStopSignal;
+          stopBySignal();
           break;
         }
+      }
+      if (gStopSignal != 0) {  // a run without checkpoints
+        sim::checkState(model, state, work);
+        stopBySignal();
+        break;
       }
       sim::step(model, state, work);
       analysis.afterStep(model, state);
@@ -181,10 +196,8 @@ int runHeadless(const RunOptions& opt) {
     diagnosis = e.what();
     exitCode = 3;
   }
-  if (checkpointing) {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   const double seconds = wall();
   if (!opt.quiet) progress(state.time, model.endTime, seconds, true);
   if (!frames.finish() && exitCode == 0) exitCode = 1;

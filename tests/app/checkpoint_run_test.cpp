@@ -101,21 +101,25 @@ TEST(CheckpointRun, SplitRunMatchesTheRunThatNeverStopped) {
   EXPECT_NE(r.output.find("end time"), std::string::npos);
 }
 
-TEST(CheckpointRun, SigtermWritesACheckpointAndResumeFinishesTheRun) {
-  const fs::path out = kDir / "sigterm";
+// starts `vibrobed run` on the test bed into OUT (with --checkpoint-every EVERY unless empty), sends
+// SIGTERM once the run (t >= 0) has begun and returns the wait status
+int runAndSigterm(const fs::path& out, const char* every) {
   fs::remove_all(out);
   fs::create_directories(out);
   const std::string scene = sceneFile().string(), outDir = out.string();
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
+  if (pid < 0) return -1;
   if (pid == 0) {
     const std::string log = (out / "first.log").string();
     std::freopen(log.c_str(), "w", stderr);
-    execl(VIBROBED_BINARY, VIBROBED_BINARY, "run", scene.c_str(), "--quiet", "--out", outDir.c_str(), "--threads", "1",
-          "--checkpoint-every", "1", static_cast<char*>(nullptr));
+    if (every)
+      execl(VIBROBED_BINARY, VIBROBED_BINARY, "run", scene.c_str(), "--quiet", "--out", outDir.c_str(), "--threads", "1",
+            "--checkpoint-every", every, static_cast<char*>(nullptr));
+    else
+      execl(VIBROBED_BINARY, VIBROBED_BINARY, "run", scene.c_str(), "--quiet", "--out", outDir.c_str(), "--threads", "1",
+            static_cast<char*>(nullptr));
     _exit(127);
   }
-  // stop it once the run (t >= 0) has begun: the signal lands between checkpoint times (every 1 s)
   const auto start = std::chrono::steady_clock::now();
   while (countRows(readFile(out / "stats.csv")) < 2 && std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -123,6 +127,13 @@ TEST(CheckpointRun, SigtermWritesACheckpointAndResumeFinishesTheRun) {
   int status = 0;
   waitpid(pid, &status, 0);
   std::printf("%s", readFile(out / "first.log").c_str());
+  return status;
+}
+
+TEST(CheckpointRun, SigtermWritesACheckpointAndResumeFinishesTheRun) {
+  const fs::path out = kDir / "sigterm";
+  // the signal lands between checkpoint times (every 1 s)
+  const int status = runAndSigterm(out, "1");
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
   const std::string json = readFile(out / "summary.json");
@@ -140,6 +151,27 @@ TEST(CheckpointRun, SigtermWritesACheckpointAndResumeFinishesTheRun) {
   std::printf("%s", r.output.c_str());
   ASSERT_EQ(r.exitCode, 0);
   expectSameOutputs(out);
+}
+
+// without --checkpoint-every a stopped run still ends with complete files and a summary
+TEST(CheckpointRun, SigtermWithoutCheckpointsStopsWithASummary) {
+  const fs::path out = kDir / "sigterm_plain";
+  const int status = runAndSigterm(out, nullptr);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping";
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  const std::string json = readFile(out / "summary.json");
+  EXPECT_NE(json.find("\"status\": \"interrupted\""), std::string::npos) << json;
+  EXPECT_NE(json.find("no checkpoint"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"classification\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "checkpoint.bin"));
+  const std::string csv = readFile(out / "stats.csv");
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n');
+  const int rows = countRows(csv);
+  std::printf("stopped with %d stats rows\n", rows);
+  EXPECT_LT(rows, countRows(readFile(plainRun() / "stats.csv"))) << "the run ended before the signal";
+  // the rows written are those of the run that never stopped
+  EXPECT_EQ(readFile(plainRun() / "stats.csv").rfind(csv, 0), 0u);
 }
 
 TEST(CheckpointRun, RefusesCheckpointsThatDoNotFit) {
