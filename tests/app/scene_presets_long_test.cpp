@@ -1,6 +1,7 @@
-// Label `long` (docs/validation.md): the ch. 4 segregation (S1 at full size, S2-S4 reduced) and the
-// S5-S7 trends of thesis ch. 3, 5 and 6 at reduced size, every point of a series a child
-// `vibrobed run` at one thread, the points of a series at once.
+// Label `long` (docs/validation.md): the ch. 4 segregation (S1-S3 and the S4 sandwich at thesis size,
+// S4 without friction reduced), the S5 trend of ch. 3 at thesis size and the S6-S7 trends of ch. 5
+// and 6 at reduced size, every point of a series a child `vibrobed run` (one thread unless the
+// point says otherwise), the points of a series at once.
 // Outputs stay in <build>/tests/long_runs/ (frames included) for docs/validation.md.
 #include <gtest/gtest.h>
 
@@ -32,9 +33,11 @@ double number(const std::string& json, const std::string& key) {
 struct Point {
   std::string label, args;
   std::string preset = "";  // when set, instead of the series' preset
+  int threads = 1;
 };
 
-// runs the points concurrently (nice, one thread each); returns their summary.json texts
+// runs the points concurrently (nice, one thread each unless a point says otherwise); returns their
+// summary.json texts
 std::vector<std::string> runSeries(const std::string& series, const std::string& preset, const std::string& common,
                                    const std::vector<Point>& points) {
   const fs::path root = fs::current_path() / "long_runs" / series;
@@ -42,7 +45,7 @@ std::vector<std::string> runSeries(const std::string& series, const std::string&
   std::string script = "(";
   for (const Point& p : points) {
     fs::remove_all(root / p.label);
-    script += " nice " + std::string(VIBROBED_BINARY) + " run " + (p.preset.empty() ? preset : p.preset) + " --quiet --threads 1 --out " +
+    script += " nice " + std::string(VIBROBED_BINARY) + " run " + (p.preset.empty() ? preset : p.preset) + " --quiet --threads " + std::to_string(p.threads) + " --out " +
               (root / p.label).string() + " " + common + " " + p.args + " > " + (root / (p.label + ".log")).string() + " 2>&1 &";
   }
   script += " wait)";
@@ -81,17 +84,14 @@ std::string classification(const std::string& json) {
   return std::regex_search(json, m, std::regex("\"classification\": \"([a-z]+)\"")) ? m[1].str() : "none";
 }
 
-// S1 at full size (30,000 particles, thesis fig. 4.3); S2 (vacuum, fig. 4.7) and S3 (porous bottom and top;
-// porous bottom only, §4.6.1) at half width: 4.29 mm (13 gas cells of the thesis's 0.33 mm), 15,600 particles,
-// the full 6.5 mm bed height (the thesis saw the same behaviour at 8.25 and 16.5 mm widths, §4.6.3);
-// 1.2 s each after the presets' 0.05 s settling
+// S1 (thesis fig. 4.3), S2 (vacuum, fig. 4.7) and S3 (porous bottom and top; porous bottom only,
+// §4.6.1) at thesis size: 30,000 particles in the 8.25 mm box, 1.2 s each after the presets' 0.05 s
+// settling (each about half an hour on one quiet core; the four at once)
 TEST(ScenePresetsLong, BronzeRisesInAirNotInVacuumNorBetweenTwoPorousWalls) {
-  const std::string half = "--set 'box.size=[4.29e-3,0.65e-3,10e-3]' --set species[0].count=3900 --set species[1].count=11700";
-  const std::string halfGas = half + " --set 'gas.cells=[13,1,25]'";
   const std::vector<Point> runs = {{"s1", "", "bronze-glass"},
-                                   {"s2_half", half, "bronze-glass-vacuum"},
-                                   {"s3_both_half", halfGas, "bronze-glass-porous"},
-                                   {"s3_bottom_half", halfGas + " --set gas.boundary.top='\"wall\"'", "bronze-glass-porous"}};
+                                   {"s2", "", "bronze-glass-vacuum"},
+                                   {"s3_both", "", "bronze-glass-porous"},
+                                   {"s3_bottom", "--set gas.boundary.top='\"wall\"'", "bronze-glass-porous"}};
   const std::vector<std::string> s = runSeries("segregation", "", "--time 1.2 --frames 4", runs);
   const fs::path root = fs::current_path() / "long_runs" / "segregation";
   std::vector<double> h1, hEnd;
@@ -116,14 +116,18 @@ TEST(ScenePresetsLong, BronzeRisesInAirNotInVacuumNorBetweenTwoPorousWalls) {
   EXPECT_EQ(classification(s[3]), "top");
 }
 
-// S4 (thesis §4.6.2, table 4.2) at the -small size (2,400 particles, a 1.6 mm bed in a 2.64 mm box), 12 s:
-// the sandwich at mu_pp = mu_pw = 0.1 (~10 s in the thesis), bronze at the bottom with mu_pp = 0
+// S4 (thesis §4.6.2, table 4.2). The reference (mu_pp = mu_pw = 0.1) at thesis size (30,000 particles
+// in the 8.25 mm box) to 10.17 s on two threads, about 2 h 10 min on a quiet 2-core machine: the
+// sandwich forms by ~10 s (thesis fig. 4.6); the -small size does not get there in 12 s
+// (docs/validation.md). Without friction (mu_pp = mu_pw = 0) at the -small size, 12 s: bronze at
+// the bottom (thesis fig. 4.9), as also at the full bed height in the narrow box.
 TEST(ScenePresetsLong, SandwichFormsAndBronzeSinksWithoutParticleFriction) {
-  const std::vector<std::string> s = runSeries("sandwich", "sandwich-small", "--time 12 --frames 4",
-                                               {{"reference", ""}, {"mu_pp_0", "--set contact.friction=0"}});
+  const std::vector<std::string> s =
+      runSeries("sandwich", "", "--frames 4",
+                {{"reference", "--time 10.17", "sandwich", 2}, {"mu_pp_0_small", "--time 12 --set contact.friction=0", "sandwich-small"}});
   const fs::path root = fs::current_path() / "long_runs" / "sandwich";
-  for (const char* label : {"reference", "mu_pp_0"})
-    std::printf("S4-small %s: h_rel %.3g mm (11-12 s)\n", label, 1e3 * statsMean(root / label, "h_rel", 11, 12));
+  std::printf("S4 full size, reference: h_rel %.3g mm (9.5-10.17 s)\n", 1e3 * statsMean(root / "reference", "h_rel", 9.5, 10.17));
+  std::printf("S4-small, mu = 0: h_rel %.3g mm (11-12 s)\n", 1e3 * statsMean(root / "mu_pp_0_small", "h_rel", 11, 12));
   for (const std::string& j : s)
     std::printf("  classification %s, intensity %.3g, glass share above %.3g, below %.3g\n", classification(j).c_str(),
                 number(j, "segregation_intensity"), number(j, "light_share_above"), number(j, "light_share_below"));
@@ -131,18 +135,17 @@ TEST(ScenePresetsLong, SandwichFormsAndBronzeSinksWithoutParticleFriction) {
   EXPECT_EQ(classification(s[1]), "bottom");
 }
 
-// S5 at half width (72.5 mm between the rough walls) and 2,000 beads (1,500 + 500, a bed ~10 d
-// high), 1.5 s with the last 1 s averaged (thesis: 145 mm, 20,000 beads, 400 cycles): the size
-// that ran on the loaded 2-core machine in the time there was (docs/validation.md)
+// S5 at thesis size (15,000 + 5,000 beads, 145 mm between the glued-bead walls, a bed ~15 cm high),
+// 2 s start-up and 100 cycles averaged per frequency (the thesis: 400), one thread each, 30-50 min of
+// CPU per point
 TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
-  const std::string common =
-      "--set 'box.size=[0.0772,0.015,0.1]' --set box.rough_walls.height=0.08 --set species[0].count=1500 "
-      "--set species[1].count=500 --set 'gas.cells=[15,1,20]' --set packing.settle_time=0.1 --set time.end=1.5 "
-      "--set analysis.field_start=0.5 --frames 3";
   const std::vector<double> f = {20, 30, 40, 50};
+  const char* const end[] = {"7", "5.3333", "4.5", "4"};  // 2 s + 100 / f
   std::vector<Point> points;
-  for (double x : f) points.push_back({"f" + std::to_string(int(x)), "--set vibration.frequency=" + std::to_string(x)});
-  const std::vector<std::string> s = runSeries("convection", "convection", common, points);
+  for (size_t k = 0; k < f.size(); ++k)
+    points.push_back({"f" + std::to_string(int(f[k])),
+                      "--set vibration.frequency=" + std::to_string(int(f[k])) + " --time " + end[k]});
+  const std::vector<std::string> s = runSeries("convection", "convection", "--frames 3", points);
   const double thesis[] = {80e-3, 26e-3, 15e-3, 4.5e-3};  // table 3.1 (experiments): 90 % - 10 %
   std::vector<double> strength;
   for (size_t k = 0; k < f.size(); ++k) {
