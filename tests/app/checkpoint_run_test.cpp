@@ -14,6 +14,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -112,12 +113,10 @@ int runAndSigterm(const fs::path& out, const char* every) {
   if (pid == 0) {
     const std::string log = (out / "first.log").string();
     std::freopen(log.c_str(), "w", stderr);
-    if (every)
-      execl(VIBROBED_BINARY, VIBROBED_BINARY, "run", scene.c_str(), "--quiet", "--out", outDir.c_str(), "--threads", "1",
-            "--checkpoint-every", every, static_cast<char*>(nullptr));
-    else
-      execl(VIBROBED_BINARY, VIBROBED_BINARY, "run", scene.c_str(), "--quiet", "--out", outDir.c_str(), "--threads", "1",
-            static_cast<char*>(nullptr));
+    std::vector<const char*> argv = {VIBROBED_BINARY, "run", scene.c_str(), "--quiet", "--out", outDir.c_str(), "--threads", "1"};
+    if (every) argv.insert(argv.end(), {"--checkpoint-every", every});
+    argv.push_back(nullptr);
+    execv(VIBROBED_BINARY, const_cast<char* const*>(argv.data()));
     _exit(127);
   }
   const auto start = std::chrono::steady_clock::now();
