@@ -141,13 +141,6 @@ int runHeadless(const RunOptions& opt) {
   gStopSignal = 0;
   std::signal(SIGINT, onStopSignal);
   std::signal(SIGTERM, onStopSignal);
-  const auto stopBySignal = [&] {
-    status = "interrupted";
-    diagnosis = std::string("stopped by ") + (gStopSignal == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
-                std::to_string(state.time) + " s; " +
-                (checkpointing ? "continue with --resume" : "no checkpoint (--checkpoint-every S makes a run resumable)");
-    exitCode = 128 + gStopSignal;
-  };
   try {
     while (state.time < model.endTime - eps) {
       if (frames.wantsFrameAt(state.time)) frames.capture(model, state);
@@ -157,19 +150,21 @@ int runHeadless(const RunOptions& opt) {
         stats.writeRow(model, state, work);
         nextOutput += model.outputInterval;
       }
-      if (checkpointing && (gStopSignal != 0 || state.time >= nextCheckpoint - eps)) {
-        sim::checkState(model, state, work);  // nothing unchecked reaches a checkpoint
-        checkpoint(stats.rows());
-        advanceCheckpoint();
-        if (gStopSignal != 0) {
-          stopBySignal();
+      const int stopSignal = gStopSignal;
+      if (stopSignal != 0 || (checkpointing && state.time >= nextCheckpoint - eps)) {
+        sim::checkState(model, state, work);  // nothing unchecked reaches a checkpoint or the summary
+        if (checkpointing) {
+          checkpoint(stats.rows());
+          advanceCheckpoint();
+        }
+        if (stopSignal != 0) {
+          status = "interrupted";
+          diagnosis = std::string("stopped by ") + (stopSignal == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
+                      std::to_string(state.time) + " s; " +
+                      (checkpointing ? "continue with --resume" : "no checkpoint (--checkpoint-every S makes a run resumable)");
+          exitCode = 128 + stopSignal;
           break;
         }
-      }
-      if (gStopSignal != 0) {  // a run without checkpoints
-        sim::checkState(model, state, work);
-        stopBySignal();
-        break;
       }
       sim::step(model, state, work);
       analysis.afterStep(model, state);

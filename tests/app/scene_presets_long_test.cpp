@@ -136,8 +136,8 @@ TEST(ScenePresetsLong, SandwichFormsAndBronzeSinksWithoutParticleFriction) {
 }
 
 // S5 at thesis size (15,000 + 5,000 beads, 145 mm between the glued-bead walls, a bed ~15 cm high),
-// 2 s start-up and 100 cycles averaged per frequency (the thesis: 400), one thread each, 30-50 min of
-// CPU per point
+// 2 s start-up and 100 cycles averaged per frequency (the thesis: 400), one thread each; 15-36 min
+// per point by hand, two runs sharing the 2 cores (docs/validation.md)
 TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
   const std::vector<double> f = {20, 30, 40, 50};
   const char* const end[] = {"7", "5.3333", "4.5", "4"};  // 2 s + 100 / f
