@@ -8,6 +8,7 @@
 
 #include "app/run_output.h"
 #include "sim/archive.h"
+#include "sim/scene/scene.h"
 
 namespace vibrobed::app {
 
@@ -26,13 +27,15 @@ std::string readAll(const std::string& path) {
 }  // namespace
 
 std::uint64_t sceneFingerprint(const std::string& scenePath, const std::vector<std::string>& sets) {
-  const std::string text = readAll(scenePath);
-  std::uint64_t h = sim::fnv1a(text.data(), text.size());
-  for (const std::string& s : sets) {
-    if (s.rfind("time.end=", 0) == 0) continue;
-    h = sim::fnv1a(s.data(), s.size(), sim::fnv1a("\n", 1, h));
-  }
-  return h;
+  // the parsed scene, so that comments, blank lines and key order do not count; toml++ tables are
+  // sorted maps, so the printed form is canonical
+  sim::Scene scene = sim::loadScene(scenePath);
+  for (const std::string& s : sets) sim::applyOverride(scene, s);
+  if (toml::table* time = scene.root["time"].as_table()) time->erase("end");
+  std::ostringstream text;
+  text << toml::toml_formatter(scene.root, toml::format_flags::none);
+  const std::string canonical = text.str();
+  return sim::fnv1a(canonical.data(), canonical.size());
 }
 
 void writeCheckpointFile(const std::string& path, std::uint64_t fingerprint, const std::string& payload) {

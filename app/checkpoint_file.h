@@ -20,8 +20,9 @@ struct RunProgress {
   int framesWritten = 0;
 };
 
-// FNV-1a of the scene file's bytes and the --set overrides except time.end (a resumed run may run
-// longer): a checkpoint only resumes the scene that wrote it.
+// FNV-1a of the parsed scene with the --set overrides applied, without time.end (a resumed run may
+// run longer): a checkpoint only resumes the scene that wrote it, while comments and layout of the
+// scene file may change. Throws SceneError if the scene cannot be read.
 std::uint64_t sceneFingerprint(const std::string& scenePath, const std::vector<std::string>& sets);
 
 // temp file + rename: an interrupted write leaves the previous checkpoint intact

@@ -1,6 +1,7 @@
 // `vibrobed run --checkpoint-every S` / `--resume` through the built binary: a run split in two (and
 // one stopped by SIGTERM) writes the same stats.csv and cycle.csv as the run that never stopped;
-// missing, truncated, corrupt and other-scene checkpoints are refused with a clear error.
+// missing, truncated, corrupt and other-scene checkpoints are refused with a clear error, while a
+// comment added to the scene file does not stop a resume.
 #include <gtest/gtest.h>
 
 #include "support/beds.h"
@@ -191,6 +192,14 @@ TEST(CheckpointRun, RefusesCheckpointsThatDoNotFit) {
   std::printf("other --set: %s", r.output.c_str());
   EXPECT_NE(r.exitCode, 0);
   EXPECT_NE(r.output.find("another scene"), std::string::npos);
+
+  // the same scene with a comment and blank lines added (and under another name) resumes: the
+  // fingerprint is of the parsed scene, not of the file's text
+  const fs::path commented =
+      vibrobed::test::writeScene(kFolder, "ckpt_commented.toml", "# the same bed, commented\n\n" + kBed + "\n\n");
+  r = runBinary("run " + commented.string() + " --quiet --out " + out.string() + " --resume --time 0.006");
+  std::printf("commented scene file: exit %d\n%s", r.exitCode, r.output.c_str());
+  EXPECT_EQ(r.exitCode, 0) << r.output;
 
   std::string bytes = good;
   bytes[bytes.size() / 2] ^= 0x5a;
