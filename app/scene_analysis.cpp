@@ -149,6 +149,25 @@ void ImpactAnalysis::afterStep(const sim::Model& model, const sim::State& state)
       if (f[k] >= threshold_ && threshold_ > 0) surface_ = (k + 1) * bin_;
     tracker_.emplace_back(surface_, bin_);
     speed_ = sim::norm(state.velocity[I]);
+    // a bed still collapsing from its deposition (packing.settle_time too short) meets the sphere
+    // moving: its RMS velocity against 0.1 sqrt(g d), the speed of a fall through a tenth of d
+    double sum = 0, dMean = 0;
+    int n = 0;
+    for (int i = 0; i < state.nParticles; ++i)
+      if (i != I && state.invMass[i] > 0) {
+        sum += sim::norm2(state.velocity[i]);
+        dMean += 2 * state.radius[i];
+        ++n;
+      }
+    if (n > 0) {
+      bedRms_ = std::sqrt(sum / n);
+      bedRmsLimit_ = 0.1 * std::sqrt(sim::norm(model.gravity) * dMean / n);
+      if (bedRms_ > bedRmsLimit_)
+        std::fprintf(stderr,
+                     "vibrobed: notice: the bed still moves at the release (t = %.4g s): RMS bead velocity %.3g m/s "
+                     "> 0.1 sqrt(g d) = %.3g m/s; a longer packing.settle_time lets it come to rest first\n",
+                     state.time, bedRms_, bedRmsLimit_);
+    }
   }
   const sim::Vec3 p = state.position[I], v = state.velocity[I];
   const std::vector<double> column = sim::columnSolidsFraction(model, state, p.x, R, bin_);
@@ -169,6 +188,10 @@ void ImpactAnalysis::write(const sim::Model& model, const std::string& dir, Json
   summary.add("void_bin", bin_);
   summary.add("bed_surface", surface_);
   summary.add("void_threshold", threshold_);
+  if (!tracker_.empty()) {
+    summary.add("bed_rms_velocity_at_release", bedRms_);
+    summary.add("bed_at_rest_at_release", bedRms_ <= bedRmsLimit_);
+  }
   const sim::VoidCollapseTracker* t = tracker();
   summary.add("collapse_detected", t && t->collapsed());
   if (!t) return;
@@ -205,7 +228,7 @@ void FieldAnalysis::load(sim::ArchiveReader& in) {
 
 void ImpactAnalysis::save(sim::ArchiveWriter& out) const {
   out.tag("IANL");
-  for (double v : {next_, bin_, surface_, threshold_, speed_}) out.pod(v);
+  for (double v : {next_, bin_, surface_, threshold_, speed_, bedRms_, bedRmsLimit_}) out.pod(v);
   out.str(csv_);
   out.pod(rows_);
   const bool released = !tracker_.empty();
@@ -215,7 +238,7 @@ void ImpactAnalysis::save(sim::ArchiveWriter& out) const {
 
 void ImpactAnalysis::load(sim::ArchiveReader& in) {
   in.tag("IANL");
-  for (double* v : {&next_, &bin_, &surface_, &threshold_, &speed_}) in.pod(*v);
+  for (double* v : {&next_, &bin_, &surface_, &threshold_, &speed_, &bedRms_, &bedRmsLimit_}) in.pod(*v);
   in.str(csv_);
   in.pod(rows_);
   bool released = false;

@@ -56,6 +56,7 @@ class ImpactAnalysis {
  private:
   bool enabled_ = false;
   double next_ = 0, bin_ = 0, surface_ = 0, threshold_ = 0, speed_ = 0;
+  double bedRms_ = 0, bedRmsLimit_ = 0;  // [m/s] the bed's RMS velocity at the release, and 0.1 sqrt(g d)
   std::vector<sim::VoidCollapseTracker> tracker_;  // one, made at the release
   std::string csv_;
   int rows_ = 0;

@@ -95,6 +95,9 @@ TEST(ScenePresets, ImpactSmallReportsATrajectory) {
   EXPECT_GE(rows, 45);  // 1 ms rows over the 50 ms after the release
   EXPECT_NEAR(number(s, "impact_speed"), 2.0, 0.05);
   EXPECT_GT(number(s, "bed_surface"), 0.01);
+  // the settling brought the deposited bed to rest before the release
+  std::printf("impact-small: bed RMS velocity at the release %.3g m/s\n", number(s, "bed_rms_velocity_at_release"));
+  EXPECT_NE(s.find("\"bed_at_rest_at_release\": true"), std::string::npos);
   EXPECT_GT(number(s, "void_depth_max"), 0.005);  // the sphere made a void
   // the intruder went into the bed and was slowed by it
   std::ifstream in(out / "trajectory.csv");
