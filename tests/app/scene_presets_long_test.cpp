@@ -1,6 +1,7 @@
 // Label `long` (docs/validation.md): the ch. 4 segregation (S1-S3 and the S4 sandwich at thesis size,
 // S4 without friction reduced), the S5 trend of ch. 3 at thesis size and the S6-S7 trends of ch. 5
-// and 6 at reduced size, every point of a series a child `vibrobed run` (one thread unless the
+// and 6 at reduced size (S6 at a third of the thesis's width and height, S7 in half its width with
+// its bed height), every point of a series a child `vibrobed run` (one thread unless the
 // point says otherwise), the points of a series at once.
 // Outputs stay in <build>/tests/long_runs/ (frames included) for docs/validation.md.
 #include <gtest/gtest.h>
@@ -157,48 +158,51 @@ TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
   for (size_t k = 1; k < f.size(); ++k) EXPECT_LT(strength[k], strength[k - 1]) << f[k] << " Hz vs " << f[k - 1] << " Hz";
 }
 
-// S6 at 30 mm width and 3,000 beads (a bed ~1.5 cm high), 1.3 s with the last 0.9 s averaged at
-// 25 Hz (thesis: 150 mm, 156,000 beads, 16 s averaged), the mean of two packings per point
+// S6 in 53 mm width with 19,500 beads (a bed ~5.3 cm high; thesis: 150 mm, 156,000 beads, 15 cm),
+// 9 s with the last 8 s averaged at 25 Hz (200 fields; thesis: 16 s, 400 fields), one thread per
+// point, ~50 min of CPU each (docs/validation.md)
 TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
   const std::string common =
-      "--set 'box.size=[0.03,0.00609,0.06]' --set species[0].count=3000 --set 'gas.cells=[10,1,15]' "
-      "--set packing.settle_time=0.05 --set time.end=1.3 --set analysis.field_start=0.4 --set analysis.field_z_max=0.05 --frames 3";
+      "--set 'box.size=[0.053,0.00609,0.106]' --set species[0].count=19500 --set 'gas.cells=[18,1,26]' "
+      "--set time.end=9 --set analysis.field_start=1 --set analysis.field_z_max=0.067 --frames 3";
   const std::vector<double> gamma = {0, 0.5, 1, 2};
-  // two packings (seeds) per point: at this size one run's RMS scatters by ~25 % (docs/validation.md)
   std::vector<Point> points;
-  for (int seed = 1; seed <= 2; ++seed)
-    for (double g : gamma)
-      points.push_back({"gamma" + std::to_string(g).substr(0, 3) + "_seed" + std::to_string(seed),
-                        "--set vibration.gamma=" + std::to_string(g) + " --set scene.seed=" + std::to_string(seed)});
+  for (double g : gamma) points.push_back({"gamma" + std::to_string(g).substr(0, 3), "--set vibration.gamma=" + std::to_string(g)});
   const std::vector<std::string> s = runSeries("gas_vibro", "gas-vibro", common, points);
-  const double thesis[] = {0.160, 0.169, 0.177, 0.220};  // table 5.4, 10 Hz (none, 0.5, 1, 2)
+  const double thesis[] = {0.160, 0.169, 0.177, 0.220};      // table 5.4, 10 Hz (none, 0.5, 1, 2)
+  const double thesisFlux[] = {0.0736, 0.0816, 0.0863, 0.106};  // table 5.3
   std::vector<double> rms;
-  const size_t n = gamma.size();
-  for (size_t k = 0; k < n; ++k) {
-    const double a = number(s[k], "field_rms"), b = number(s[n + k], "field_rms");
-    rms.push_back(0.5 * (a + b));
-    std::printf("S6 10 Hz, Gamma %g: RMS velocity %.4g / %.4g m/s (seeds 1 / 2), mean %.4g (thesis table 5.4: %.3g); RMS flux %.4g / %.4g m/s\n",
-                gamma[k], a, b, rms[k], thesis[k], number(s[k], "flux_rms"), number(s[n + k], "flux_rms"));
+  for (size_t k = 0; k < gamma.size(); ++k) {
+    rms.push_back(number(s[k], "field_rms"));
+    std::printf("S6 10 Hz, Gamma %g: RMS velocity %.4g m/s (thesis table 5.4: %.3g), RMS flux %.4g m/s (table 5.3: %.3g), %g fields, %g windows\n",
+                gamma[k], rms[k], thesis[k], number(s[k], "flux_rms"), thesisFlux[k], number(s[k], "field_samples"),
+                number(s[k], "field_windows"));
   }
-  for (size_t k = 1; k < n; ++k) EXPECT_GT(rms[k], rms[k - 1]) << "Gamma " << gamma[k] << " vs " << gamma[k - 1];
+  for (size_t k = 1; k < gamma.size(); ++k) EXPECT_GT(rms[k], rms[k - 1]) << "Gamma " << gamma[k] << " vs " << gamma[k - 1];
 }
 
-// S7 with r = 0.5 mm beads (thesis: 250 um) in a 35 mm wide box, 7,000 beads (a bed ~6 cm high),
-// the 15 mm sphere at 1, 2 and 3 m/s
+// S7 in half the thesis's width (120 mm) with a bed as high as the thesis's (~14.7 cm, 79,000 beads
+// of r = 0.5 mm instead of 250 um: size ratio 15 instead of 30), settled 0.2 s until it is at rest,
+// the 15 mm sphere at 2, 3 and 4 m/s (table 6.2 cases 1, 3, 5), 0.15 s after the release; ~30 min
+// of CPU per point (docs/validation.md)
 TEST(ScenePresetsLong, CollapseDepthGrowsWithImpactSpeed) {
   const std::string common =
-      "--set 'box.size=[0.035,0.004,0.11]' --set species[0].radius=0.5e-3 --set species[0].radius_sigma=0.025e-3 "
-      "--set species[0].count=7000 --set 'intruder.position=[0.0175,0.002,0.1]' --set 'gas.cells=[23,1,73]' "
-      "--set packing.settle_time=0.03 --set time.end=0.08 --fps 250";
-  const std::vector<double> v = {1.0, 2.0, 3.0};
+      "--set 'box.size=[0.12,0.004,0.25]' --set species[0].radius=0.5e-3 --set species[0].radius_sigma=0.025e-3 "
+      "--set species[0].count=79000 --set 'intruder.position=[0.06,0.002,0.24]' --set 'gas.cells=[80,1,167]' "
+      "--set packing.settle_time=0.2 --set time.end=0.15 --fps 250";
+  const std::vector<double> v = {2.0, 3.0, 4.0};
+  const double thesis[] = {46.7e-3, 63.2e-3, 79.5e-3};  // table 6.2, z_c
   std::vector<Point> points;
   for (double x : v) points.push_back({"v" + std::to_string(x).substr(0, 3), "--set 'intruder.velocity=[0,0,-" + std::to_string(x) + "]'"});
   const std::vector<std::string> s = runSeries("impact", "impact", common, points);
   std::vector<double> zc;
   for (size_t k = 0; k < v.size(); ++k) {
     zc.push_back(number(s[k], "z_c"));
-    std::printf("S7 v0 = %g m/s: void %.4g m deep, z_c = %.4g m, t_c = %.4g s, t_c,close = %.4g s (bed surface %.4g m)\n", v[k],
-                number(s[k], "void_depth_max"), zc[k], number(s[k], "t_c"), number(s[k], "t_c_close"), number(s[k], "bed_surface"));
+    std::printf("S7 v0 = %g m/s: void %.4g m deep, z_c = %.4g m (thesis table 6.2: %.3g m), t_c = %.4g s, t_c,close = %.4g s "
+                "(thesis ~0.05 s), bed surface %.4g m, bed RMS velocity at the release %.3g m/s\n",
+                v[k], number(s[k], "void_depth_max"), zc[k], thesis[k], number(s[k], "t_c"), number(s[k], "t_c_close"),
+                number(s[k], "bed_surface"), number(s[k], "bed_rms_velocity_at_release"));
+    EXPECT_NE(s[k].find("\"bed_at_rest_at_release\": true"), std::string::npos) << v[k] << " m/s: the bed was still settling";
   }
   for (size_t k = 0; k < v.size(); ++k) EXPECT_TRUE(std::isfinite(zc[k])) << "no collapse detected at " << v[k] << " m/s";
   for (size_t k = 1; k < v.size(); ++k) EXPECT_GT(zc[k], zc[k - 1]) << v[k] << " m/s vs " << v[k - 1] << " m/s";
