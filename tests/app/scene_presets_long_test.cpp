@@ -160,10 +160,12 @@ TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
 
 // S6 in 53 mm width with 19,500 beads (a bed ~5.3 cm high; thesis: 150 mm, 156,000 beads, 15 cm),
 // 9 s with the last 8 s averaged at 25 Hz (200 fields; thesis: 16 s, 400 fields), one thread per
-// point, ~50 min of CPU each (docs/validation.md)
+// point, ~50 min of CPU each (docs/validation.md). The box is 20 cm high: when the gas starts, the
+// bed rises as a plug to ~13 cm before it breaks up; under a lid at 10.6 cm (twice the bed height,
+// as in the thesis) the plug stayed pinned there without vibration, held up by the gas at 1.5 u_mf.
 TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
   const std::string common =
-      "--set 'box.size=[0.053,0.00609,0.106]' --set species[0].count=19500 --set 'gas.cells=[18,1,26]' "
+      "--set 'box.size=[0.053,0.00609,0.2]' --set species[0].count=19500 --set 'gas.cells=[18,1,49]' "
       "--set time.end=9 --set analysis.field_start=1 --set analysis.field_z_max=0.067 --frames 3";
   const std::vector<double> gamma = {0, 0.5, 1, 2};
   std::vector<Point> points;
