@@ -1,6 +1,6 @@
 // Label `long` (docs/validation.md): the ch. 4 segregation (S1-S3 and the S4 sandwich at thesis size,
 // S4 without friction reduced), the S5 trend of ch. 3 at thesis size and the S6-S7 trends of ch. 5
-// and 6 at reduced size (S6 at a third of the thesis's width and height, S7 in half its width with
+// and 6 at reduced size (S6 at a third of the thesis's width and beads, S7 in half its width with
 // its bed height), every point of a series a child `vibrobed run` (one thread unless the
 // point says otherwise), the points of a series at once.
 // Outputs stay in <build>/tests/long_runs/ (frames included) for docs/validation.md.
@@ -158,10 +158,11 @@ TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
   for (size_t k = 1; k < f.size(); ++k) EXPECT_LT(strength[k], strength[k - 1]) << f[k] << " Hz vs " << f[k - 1] << " Hz";
 }
 
-// S6 in 53 mm width with 19,500 beads (a bed ~5.3 cm high; thesis: 150 mm, 156,000 beads, 15 cm),
-// 9 s with the last 8 s averaged at 25 Hz (200 fields; thesis: 16 s, 400 fields), one thread per
-// point, ~50 min of CPU each (docs/validation.md). The box is 20 cm high: when the gas starts, the
-// bed rises as a plug to ~13 cm before it breaks up; under a lid at 10.6 cm (twice the bed height,
+// S6 in 53 mm width with 19,500 beads (a third of the thesis's 150 mm and 156,000 beads; the bed's
+// top at 7.1 cm at t = 0), 9 s with the last 8 s averaged at 25 Hz (200 fields; thesis: 16 s, 400
+// fields), one thread per point; 59-79 min of wall time per point by hand with two to four runs
+// sharing the 2 cores (docs/validation.md). The box is 20 cm high: when the gas starts, the
+// bed rises as a plug to 13 cm before it breaks up; under a lid at 10.6 cm (twice the bed height,
 // as in the thesis) the plug stayed pinned there without vibration, held up by the gas at 1.5 u_mf.
 TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
   const std::string common =
@@ -185,8 +186,8 @@ TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
 
 // S7 in half the thesis's width (120 mm) with a bed as high as the thesis's (~14.7 cm, 79,000 beads
 // of r = 0.5 mm instead of 250 um: size ratio 15 instead of 30), settled 0.2 s until it is at rest,
-// the 15 mm sphere at 2, 3 and 4 m/s (table 6.2 cases 1, 3, 5), 0.15 s after the release; ~30 min
-// of CPU per point (docs/validation.md)
+// the 15 mm sphere at 2, 3 and 4 m/s (table 6.2 cases 1, 3, 5), 0.15 s after the release; 30-39 min
+// of wall time per point by hand with three or four runs sharing the 2 cores (docs/validation.md)
 TEST(ScenePresetsLong, CollapseDepthGrowsWithImpactSpeed) {
   const std::string common =
       "--set 'box.size=[0.12,0.004,0.25]' --set species[0].radius=0.5e-3 --set species[0].radius_sigma=0.025e-3 "
