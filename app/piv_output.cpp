@@ -45,6 +45,10 @@ void addPivRunOptions(CLI::App& c, PivRunOptions& o) {
   c.add_option("--piv-passes", o.passes, "correlation passes")->check(CLI::Range(1, 8))->capture_default_str();
   c.add_option("--piv-shift", o.shift, "window placement in passes > 1")
       ->check(CLI::IsMember({"integer", "subpixel", "deform"}))->capture_default_str();
+  c.add_option("--piv-peak", o.peak, "sub-pixel peak: gaussian (3-point fit) or centroid (self-centred)")
+      ->check(CLI::IsMember({"gaussian", "centroid"}))->capture_default_str();
+  c.add_option("--piv-centroid-radius", o.centroidRadius, "half-width of the centroid square [px]")
+      ->capture_default_str();
   c.add_option("--piv-px-per-d", o.camera.pixelsPerDiameter, "image pixels per particle diameter")
       ->check(CLI::Range(1.0, 64.0))->capture_default_str();
   c.add_option("--piv-dark-fraction", o.camera.darkFraction, "fraction of dark tracer beads per species")
@@ -64,6 +68,8 @@ PivOutput::PivOutput(const PivRunOptions& options, const sim::Model& model, doub
   piv_.passes = options_.passes;
   if (options_.shift == "subpixel") piv_.windowShift = sim::WindowShift::SubPixel;
   if (options_.shift == "deform") piv_.windowShift = sim::WindowShift::Deform;
+  if (options_.peak == "centroid") piv_.peakFit = sim::PeakFit::Centroid;
+  piv_.centroidRadius = options_.centroidRadius;
   options_.camera.labFrame = options_.labFrame;
   const double period = 1 / v.frequency, phase = options_.phaseDegrees / 360;
   tolerance_ = std::max(1e-12, 0.5 * model.particleTimeStep * std::max(1, model.particleStepsPerGasStep));
@@ -80,6 +86,8 @@ PivOutput::PivOutput(const PivRunOptions& options, const sim::Model& model, doub
   imager_ = std::make_unique<render::PivImager>(model, options_.camera);  // fail before the run, not in it
   const sim::PixelMapping& m = imager_->camera().mapping;
   grid_ = sim::pivWindowGrid(m.width, m.height, piv_);
+  const sim::GreyImage blank(m.width, m.height);
+  sim::checkPivInput(blank, blank, piv_);  // window or centroid options the images cannot take
 }
 
 PivOutput::~PivOutput() = default;

@@ -23,6 +23,8 @@ struct PivRunOptions {
   double overlap = 0.75;        // --piv-overlap
   int passes = 2;               // --piv-passes
   std::string shift = "integer";  // --piv-shift: integer | subpixel | deform (sim::WindowShift)
+  std::string peak = "gaussian";  // --piv-peak: gaussian | centroid (sim::PeakFit)
+  double centroidRadius = 2.5;    // --piv-centroid-radius [px]
   double phaseDegrees = 0;      // --piv-phase
   bool labFrame = false;        // --piv-lab-frame
   render::PivCameraOptions camera;  // --piv-px-per-d, --piv-dark-fraction

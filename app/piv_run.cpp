@@ -21,6 +21,7 @@ struct PivArgs {
   std::string imageA, imageB, out;
   sim::PivOptions options;
   std::string shift = "integer";
+  std::string peak = "gaussian";
   double dt = 0, scale = 0;
   std::vector<std::string> show;
 };
@@ -64,6 +65,8 @@ int runPiv(const PivArgs& args) {
   else if (args.shift == "subpixel") o.windowShift = sim::WindowShift::SubPixel;
   else if (args.shift == "deform") o.windowShift = sim::WindowShift::Deform;
   else throw std::invalid_argument("piv: --shift must be integer, subpixel or deform");
+  if (args.peak == "centroid") o.peakFit = sim::PeakFit::Centroid;
+  else if (args.peak != "gaussian") throw std::invalid_argument("piv: --peak must be gaussian or centroid");
   const sim::GreyImage a = render::readGreyImage(args.imageA);
   const sim::GreyImage b = render::readGreyImage(args.imageB);
   sim::checkPivInput(a, b, o);
@@ -114,6 +117,10 @@ void registerPivCommand(CLI::App& root, int& exitCode) {
   cmd->add_option("--passes", args->options.passes, "correlation passes (window shifting)")
       ->capture_default_str();
   cmd->add_option("--shift", args->shift, "window placement in passes > 1: integer, subpixel, deform")
+      ->capture_default_str();
+  cmd->add_option("--peak", args->peak, "sub-pixel peak: gaussian (3-point fit) or centroid (self-centred)")
+      ->capture_default_str();
+  cmd->add_option("--centroid-radius", args->options.centroidRadius, "half-width of the centroid square [px]")
       ->capture_default_str();
   cmd->add_option("--threshold", args->options.backgroundThreshold,
                   "background grey level; darker pixels are set to 0");

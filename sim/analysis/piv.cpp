@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -198,7 +199,56 @@ double subpixelOffset(float minus, float centre, float plus) {
 }
 
 // Peak, sub-pixel position and peak ratio on a (2r+1)^2 plane.
-WindowResult findPeak(const float* plane, int r, double* peakX, double* peakY) {
+// Length of [k - 0.5, k + 0.5] inside [lo, hi] and the centre of that part.
+double cellOverlap(int k, double lo, double hi, double* centre) {
+  const double a = std::max(k - 0.5, lo), b = std::min(k + 0.5, hi);
+  *centre = 0.5 * (a + b);
+  return std::max(0.0, b - a);
+}
+
+// Self-centred centroid (PeakFit::Centroid): the plane, read as constant over each pixel, is
+// averaged over the square [c - h, c + h]^2, and c is moved to that centroid until it stays put.
+// A constant added to the plane does not move the fixed point (the square is symmetric about c),
+// so the floor subtracted below only keeps the weights positive. Starting from the 3-point
+// estimate in *peakX, *peakY; left there if the square leaves the plane or does not settle.
+void centroidPeak(const float* plane, int r, int px, int py, double h, double* peakX, double* peakY) {
+  const int w = 2 * r + 1, reach = int(std::ceil(h)) + 2;
+  if (px - reach < 0 || py - reach < 0 || px + reach >= w || py + reach >= w) return;
+  float floor = plane[py * w + px];
+  for (int y = py - reach; y <= py + reach; ++y)
+    for (int x = px - reach; x <= px + reach; ++x) floor = std::min(floor, plane[y * w + x]);
+  double cx = *peakX + r, cy = *peakY + r;
+  double wx[72], xc[72], wy[72], yc[72];  // 2 h + 2 <= N / 2 + 2 cells
+  for (int it = 0; it < 50; ++it) {
+    if (cx - h < px - reach + 0.5 || cx + h > px + reach - 0.5 || cy - h < py - reach + 0.5 ||
+        cy + h > py + reach - 0.5)
+      return;  // wandered off the peak
+    const int x0 = int(std::floor(cx - h + 0.5)), x1 = int(std::ceil(cx + h - 0.5));
+    const int y0 = int(std::floor(cy - h + 0.5)), y1 = int(std::ceil(cy + h - 0.5));
+    for (int x = x0; x <= x1; ++x) wx[x - x0] = cellOverlap(x, cx - h, cx + h, &xc[x - x0]);
+    for (int y = y0; y <= y1; ++y) wy[y - y0] = cellOverlap(y, cy - h, cy + h, &yc[y - y0]);
+    double s = 0, sx = 0, sy = 0;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const double q = wx[x - x0] * wy[y - y0] * (plane[y * w + x] - floor);
+        s += q;
+        sx += q * xc[x - x0];
+        sy += q * yc[y - y0];
+      }
+    if (!(s > 0)) return;
+    const double nx = sx / s, ny = sy / s, move = std::abs(nx - cx) + std::abs(ny - cy);
+    cx = nx;
+    cy = ny;
+    if (move < 1e-5) {
+      *peakX = cx - r;
+      *peakY = cy - r;
+      return;
+    }
+  }
+}
+
+WindowResult findPeak(const float* plane, int r, PeakFit fit, double centroidRadius, double* peakX,
+                      double* peakY) {
   const int w = 2 * r + 1;
   int best = 0;
   for (int k = 1; k < w * w; ++k)
@@ -211,6 +261,7 @@ WindowResult findPeak(const float* plane, int r, double* peakX, double* peakY) {
   if (py > 0 && py < w - 1) fy = subpixelOffset(plane[best - w], plane[best], plane[best + w]);
   *peakX = px - r + fx;
   *peakY = py - r + fy;
+  if (fit == PeakFit::Centroid) centroidPeak(plane, r, px, py, centroidRadius, peakX, peakY);
 
   // second peak: highest local maximum more than 2 px from the first
   float second = -1e30f;
@@ -247,7 +298,7 @@ void pairOrigins(int origin, int shift, int n, int extent, int* oa, int* ob) {
 
 // Correlates window k of the field with its current shift (or deformation); fills plane.
 WindowResult evaluateWindow(const FloatImage& a, const FloatImage& b, const PivField& field,
-                            int k, bool overlapCorrection, WindowShift shift, CorrelationKernel& kernel,
+                            int k, const PivOptions& o, WindowShift shift, CorrelationKernel& kernel,
                             std::vector<float>& wa, std::vector<float>& wb, float* plane) {
   const int n = field.windowSize, i = k % field.nx, j = k / field.nx;
   WindowResult out;
@@ -271,9 +322,9 @@ WindowResult evaluateWindow(const FloatImage& a, const FloatImage& b, const PivF
     baseX = field.shiftX[k];
     baseY = field.shiftY[k];
   }
-  kernel.correlate(wa.data(), wb.data(), na, nb, overlapCorrection, plane);
+  kernel.correlate(wa.data(), wb.data(), na, nb, o.overlapCorrection, plane);
   double px, py;
-  const WindowResult peak = findPeak(plane, kernel.radius(), &px, &py);
+  const WindowResult peak = findPeak(plane, kernel.radius(), o.peakFit, o.centroidRadius, &px, &py);
   out.snr = peak.snr;
   out.peak = peak.peak;
   out.dx = baseX + px;
@@ -336,6 +387,13 @@ void checkPivInput(const GreyImage& a, const GreyImage& b, const PivOptions& o) 
     fail("window size " + std::to_string(n) + " must be a power of two in [16, 128]");
   if (!(o.overlap >= 0 && o.overlap < 1)) fail("overlap must be in [0, 1)");
   if (o.passes < 1) fail("passes must be at least 1");
+  if (o.peakFit == PeakFit::Centroid && !(o.centroidRadius >= 1 && o.centroidRadius <= n / 4.0))
+  {
+    char m[128];
+    std::snprintf(m, sizeof m, "centroid half-width %g px must be in [1, N/4] = [1, %g] for %d px windows",
+                  o.centroidRadius, n / 4.0, n);
+    fail(m);
+  }
   if (a.width <= 0 || a.height <= 0 || a.pixels.size() != size_t(a.width) * a.height)
     fail("image A is empty or malformed");
   if (a.width != b.width || a.height != b.height)
@@ -388,7 +446,7 @@ PivField computePiv(const GreyImage& imageA, const GreyImage& imageB, const PivO
 #pragma omp for schedule(static)
       for (int k = 0; k < count; ++k) {
         const WindowResult r =
-            evaluateWindow(srcA, srcB, f, k, o.overlapCorrection, shift, kernel, wa, wb,
+            evaluateWindow(srcA, srcB, f, k, o, shift, kernel, wa, wb,
                            plane.data());
         f.x[k] = r.x;
         f.y[k] = r.y;
@@ -443,7 +501,7 @@ std::vector<CorrelationPlane> correlationPlanes(const GreyImage& imageA, const G
       CorrelationPlane& out = planes[q];
       out.radius = kernel.radius();
       out.values = FloatImage(kernel.planeWidth(), kernel.planeWidth());
-      const WindowResult r = evaluateWindow(a, b, field, k, o.overlapCorrection, shift, kernel, wa,
+      const WindowResult r = evaluateWindow(a, b, field, k, o, shift, kernel, wa,
                                             wb, out.values.pixels.data());
       out.shiftX = field.shiftX[k];
       out.shiftY = field.shiftY[k];

@@ -15,6 +15,13 @@ namespace vibrobed::sim {
 // the previous field interpolated over the window (deformation, for strong gradients).
 enum class WindowShift { Integer, SubPixel, Deform };
 
+// Sub-pixel estimate of the correlation peak: the 3-point Gaussian fit (the thesis's, §3.2.2), or
+// the centroid of the plane over a square of half-width centroidRadius that is moved until it is
+// centred on its own centroid. The fit finds the maximum of the plane; for the cone-shaped peaks of
+// hard-edged particle images with a spread of displacements in the window that is their median,
+// while the self-centred centroid is their (image-weighted) mean, which eqs. 3.4-3.5 average.
+enum class PeakFit { Gaussian, Centroid };
+
 struct PivOptions {
   int windowSize = 32;             // N [px], interrogation window N x N, power of two in [16, 128]
   double overlap = 0.75;           // fraction of N shared by neighbouring windows, [0, 1)
@@ -25,6 +32,8 @@ struct PivOptions {
   double medianEpsilon = 0.1;      // [px] noise level in the normalised median test
   bool replaceOutliers = false;    // replace flagged vectors of the final pass by the median
   WindowShift windowShift = WindowShift::Integer;  // placement of the windows in passes > 1
+  PeakFit peakFit = PeakFit::Gaussian;  // sub-pixel peak estimate of every pass
+  double centroidRadius = 2.5;          // [px] half-width of the centroid square, [1, N/4]
 };
 
 // One vector field on the window grid, index k = j * nx + i (i along x, j along y).

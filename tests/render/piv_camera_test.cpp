@@ -106,14 +106,17 @@ TEST(PivCameraTest, PivOfARigidlyShiftedBedMatchesTheParticleField) {
 // The correlation peak of rendered sphere images is cone-like, not Gaussian, so the 3-point fit
 // pulls small sub-pixel shifts towards zero: with integer window shifts PIV reads ~13 % short at
 // 0.05-0.2 px (the convection per cycle of a V3 bed). Iterated window deformation drives the
-// residual to zero, where the fit is unbiased.
+// residual to zero, where the fit is unbiased. The self-centred centroid with the plain integer
+// shift, which assumes no peak shape, reads within 3 % (ratio 0.971-0.983 measured; checked at 4 %).
 TEST(PivCameraTest, SmallShiftsOfRenderedBedsNeedIteratedDeformation) {
   struct Setting {
     sim::WindowShift shift;
     int passes;
     double tolerance;  // on the ratio PIV / true shift; < 0: only printed
+    sim::PeakFit fit = sim::PeakFit::Gaussian;
   };
-  for (const Setting& setting : {Setting{sim::WindowShift::Integer, 2, -1}, Setting{sim::WindowShift::Deform, 4, 0.02}}) {
+  for (const Setting& setting : {Setting{sim::WindowShift::Integer, 2, -1}, Setting{sim::WindowShift::Deform, 4, 0.02},
+                                 Setting{sim::WindowShift::Integer, 2, 0.04, sim::PeakFit::Centroid}}) {
     for (double sx : {0.05, 0.2, 0.5}) {
       sim::Compiled c = test::compileInline(kBed);
       PivImager imager(c.model, {8, false, 0.25f});
@@ -126,6 +129,7 @@ TEST(PivCameraTest, SmallShiftsOfRenderedBedsNeedIteratedDeformation) {
       sim::PivOptions o;
       o.windowShift = setting.shift;
       o.passes = setting.passes;
+      o.peakFit = setting.fit;
       const sim::PivField piv = sim::computePiv(a, b, o);
       const sim::VelocityGrid field = sim::particleField(c.model, before, sim::takeSnapshot(c.state), m,
                                                          sim::pivWindowGrid(a.width, a.height, o), sim::ParticleLayer::Front);
@@ -137,8 +141,9 @@ TEST(PivCameraTest, SmallShiftsOfRenderedBedsNeedIteratedDeformation) {
       }
       ASSERT_GT(n, 20);
       const double ratio = mx / n / sx;
-      std::printf("rendered beads shifted %.2f px: %s, %d passes: PIV %.4f px (ratio %.3f), cross %.4f px\n", sx,
-                  setting.shift == sim::WindowShift::Integer ? "integer" : "deform", setting.passes, mx / n, ratio, mz / n);
+      std::printf("rendered beads shifted %.2f px: %s, %d passes, %s: PIV %.4f px (ratio %.3f), cross %.4f px\n", sx,
+                  setting.shift == sim::WindowShift::Integer ? "integer" : "deform", setting.passes,
+                  setting.fit == sim::PeakFit::Centroid ? "centroid" : "Gaussian fit", mx / n, ratio, mz / n);
       if (setting.tolerance > 0) {
         EXPECT_NEAR(ratio, 1.0, setting.tolerance) << sx;
         EXPECT_LT(std::abs(mz / n), 0.01) << sx;

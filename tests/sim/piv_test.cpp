@@ -93,6 +93,47 @@ TEST(Piv, V1UniformSubpixelShifts) {
   }
 }
 
+// The self-centred centroid (PeakFit::Centroid, half-width 2.5 px) meets every V1 target with the
+// plain two-pass integer window shift, including the 8 px and bead cases for which the Gaussian
+// fit needs window deformation; its mean error over the sub-pixel part of the shift stays below
+// 0.02 px (peak locking) for small particles and beads.
+TEST(Piv, V1CentroidPeakMeetsTheTargetsWithoutDeformation) {
+  const V1Case cases[] = {{Seeding::Small, 32, 0.025, WindowShift::Integer, 24},
+                          {Seeding::Large, 32, 0.10, WindowShift::Integer, 8},
+                          {Seeding::Beads, 32, 0.035, WindowShift::Integer, 8},
+                          {Seeding::Small, 64, 0.012, WindowShift::Integer, 16},
+                          {Seeding::Large, 64, 0.055, WindowShift::Integer, 8},
+                          {Seeding::Beads, 64, 0.022, WindowShift::Integer, 8}};
+  for (const V1Case& c : cases) {
+    PivOptions o = options(c.window, c.window / 2, 2);
+    o.peakFit = PeakFit::Centroid;
+    const ErrorStats s = uniformShiftErrors(c.seeding, o, c.pairs, c.window == 32 ? 256 : 384);
+    std::printf("[V1 centroid] %-6s N=%3d integer : rms %.4f px (target %.3f), bias (%+.4f, %+.4f), "
+                "outliers %d/%d, %d pairs\n",
+                seedingName(c.seeding), c.window, s.rms, c.target, s.biasX, s.biasY, s.outliers, s.vectors, c.pairs);
+    EXPECT_LE(s.rms, c.target) << seedingName(c.seeding) << " N=" << c.window;
+    EXPECT_LE(s.outlierFraction(), 0.01) << seedingName(c.seeding) << " N=" << c.window;
+  }
+  for (Seeding seeding : {Seeding::Small, Seeding::Beads}) {
+    PivOptions o = options(32, 16, 2);
+    o.peakFit = PeakFit::Centroid;
+    double worst = 0;
+    for (int t = 0; t < 10; ++t) {
+      const Displacement u = uniform(2 + t / 10.0, 3 + t / 10.0);
+      ErrorStats s;
+      double sq = 0;
+      for (int p = 0; p < 2; ++p) {
+        const Pair pair = makePair(seeding, 256, 256, u, 500 + 7 * t + p);
+        accumulate(computePiv(pair.a, pair.b, o), u, s, sq);
+      }
+      finish(s, sq);
+      worst = std::max(worst, std::abs(0.5 * (s.biasX + s.biasY)));
+    }
+    std::printf("[peak locking, centroid] %s: max |mean error| over the sub-pixel part %.4f px\n", seedingName(seeding), worst);
+    EXPECT_LE(worst, 0.02) << seedingName(seeding);
+  }
+}
+
 // the same 2-3 px, N = 32 case over 96 pairs (about 6000 independent windows)
 TEST(PivLong, V1SmallParticlesAt32MeetTheTarget) {
   const ErrorStats s = uniformShiftErrors(Seeding::Small, options(32, 16, 2, WindowShift::Integer), 96, 256);
@@ -147,6 +188,40 @@ TEST(Piv, PeakLockingBelowTwoHundredthsOfAPixel) {
   std::printf("[peak locking] max |mean error| %.4f px, sin(2 pi f) amplitude %+.4f px\n", worst,
               sinAmp);
   EXPECT_LE(worst, 0.02);
+}
+
+// A window whose particles move by two amounts (30 % stay, 70 % move 1 px, mixed at random, as
+// beads next to a rough wall): eqs. 3.4-3.5 average the particles, 0.7 px. On the cone-shaped
+// peaks of hard-edged beads the 3-point Gaussian fit finds the maximum, which sits near the median
+// (1 px); the self-centred centroid (PeakFit::Centroid) reads the mean.
+TEST(Piv, CentroidPeakReadsTheMeanOfMixedDisplacements) {
+  auto slowShare = [](double x, double y) {
+    const double h = std::sin(12.9898 * x + 78.233 * y) * 43758.5453;
+    return h - std::floor(h);
+  };
+  const Displacement u = [&](double x, double y, double* du, double* dv) {
+    *du = slowShare(x, y) < 0.3 ? 0.0 : 1.0;
+    *dv = 0;
+  };
+  double mean[2] = {0, 0};
+  int count = 0;
+  for (int fit = 0; fit < 2; ++fit) {
+    PivOptions o = options(32, 16, 2);
+    o.peakFit = fit ? PeakFit::Centroid : PeakFit::Gaussian;
+    count = 0;
+    for (int p = 0; p < 4; ++p) {
+      const Pair pair = makePair(Seeding::Beads, 256, 256, u, 900 + p);
+      const PivField f = computePiv(pair.a, pair.b, o);
+      for (size_t k = 0; k < f.size(); ++k) mean[fit] += f.dx[k], ++count;
+    }
+    mean[fit] /= count;
+  }
+  std::printf("[mixed displacements] beads, 30 %% at 0 px and 70 %% at 1 px (mean 0.70): Gaussian fit %.3f px, "
+              "centroid %.3f px over %d windows\n", mean[0], mean[1], count);
+  // measured: 0.870 and 0.829 px (half-width 2.5 px; 4.5 px gives 0.763): closer, not equal, to the
+  // mean, since the square sees only the top of the peak
+  EXPECT_GT(mean[0], 0.80);
+  EXPECT_LT(std::abs(mean[1] - 0.70), std::abs(mean[0] - 0.70) - 0.03);
 }
 
 // V2: shear and a Lamb-Oseen vortex, two passes with window shifting
@@ -275,6 +350,10 @@ TEST(Piv, GridPositionsAndBadInput) {
   EXPECT_THROW(computePiv(pair.a, pair.b, o), std::invalid_argument);
   GreyImage other(64, 64);
   EXPECT_THROW(computePiv(pair.a, other, PivOptions{}), std::invalid_argument);
+  o = options(32, 16, 1);
+  o.peakFit = PeakFit::Centroid;
+  o.centroidRadius = 9;  // above N / 4
+  EXPECT_THROW(computePiv(pair.a, pair.b, o), std::invalid_argument);
 }
 
 TEST(Piv, DeterministicAcrossThreadCounts) {
@@ -296,8 +375,10 @@ double threadSeconds() {
 
 // best of 3: windows per second of wall time, and (1 thread) per second of this thread's CPU
 // time, which other processes on a shared machine do not disturb
-void windowsPerSecond(const Pair& pair, int window, int threads, double* wall, double* cpu) {
+void windowsPerSecond(const Pair& pair, int window, int threads, double* wall, double* cpu,
+                      PeakFit fit = PeakFit::Gaussian) {
   PivOptions o = options(window, window / 4, 1);
+  o.peakFit = fit;
   o.medianThreshold = 0;
   omp_set_num_threads(threads);
   double bestWall = 1e30, bestCpu = 1e30;
@@ -324,6 +405,10 @@ TEST(Piv, SpeedWindowsPerSecond) {
     std::printf("[speed] %dx%d single pass: %.0f windows/s per CPU-second on 1 thread (%.0f wall), "
                 "%.0f wall on %d threads\n",
                 window, window, cpu1, wall1, wall2, threads);
+    if (window == 32) { EXPECT_GE(cpu1, 20000.0); }
+    windowsPerSecond(pair, window, 1, &wall1, &cpu1, PeakFit::Centroid);
+    std::printf("[speed] %dx%d single pass, centroid peak: %.0f windows/s per CPU-second on 1 thread\n", window,
+                window, cpu1);
     if (window == 32) { EXPECT_GE(cpu1, 20000.0); }
   }
   omp_set_num_threads(omp_get_num_procs());
