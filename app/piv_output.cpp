@@ -112,6 +112,7 @@ void PivOutput::capture(const sim::Model& model, const sim::State& state) {
     pivMean_.add(sim::pivVelocity(field, m, dt));
     front_.add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Front));
     depth_.add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Depth));
+    visible_.add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Visible));
     flux_.add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Depth, true));
     lastField_ = field;
     lastImage_ = previousImage_;
@@ -128,10 +129,12 @@ void PivOutput::finish(const sim::Model& model) {
   }
   const sim::PixelMapping& m = imager_->camera().mapping;
   const sim::VelocityGrid piv = pivMean_.mean(), front = front_.mean(), depth = depth_.mean(), flux = flux_.mean();
+  const sim::VelocityGrid visible = visible_.mean();
   const sim::VelocityGrid diff = sim::difference(piv, front);
   sim::writeVelocityGridCsv(dir_ + "/piv_field.csv", piv);
   sim::writeVelocityGridCsv(dir_ + "/particle_front.csv", front);
   sim::writeVelocityGridCsv(dir_ + "/particle_depth.csv", depth);
+  sim::writeVelocityGridCsv(dir_ + "/particle_visible.csv", visible);
   sim::writeVelocityGridCsv(dir_ + "/solids_flux.csv", flux);
   sim::writeVelocityGridCsv(dir_ + "/difference.csv", diff);
 
@@ -176,6 +179,19 @@ void PivOutput::finish(const sim::Model& model) {
   const double rmsFrontBed = sim::spatialRms(front.vx, front.vz, &bed);
   json.add("rms_difference_relative_without_validity", rmsFrontBed > 0 ? sim::spatialRms(diff.vx, diff.vz, &bed) / rmsFrontBed : 0.0);
   json.add("rms_particle_depth", sim::spatialRms(depth.vx, depth.vz, &interior));
+  // what the images show: the particles weighted by their visible pixels (second layer in the gaps)
+  const double rmsVisible = sim::spatialRms(visible.vx, visible.vz, &interior);
+  const sim::VelocityGrid diffVisible = sim::difference(piv, visible);
+  json.add("rms_particle_visible", rmsVisible);
+  if (interiorCount > 0 && rmsVisible > 0)
+    json.add("rms_difference_visible_relative", sim::spatialRms(diffVisible.vx, diffVisible.vz, &interior) / rmsVisible);
+  else
+    json.addRaw("rms_difference_visible_relative", "null");
+  const sim::VelocityGrid visibleFront = sim::difference(visible, front);
+  if (interiorCount > 0 && rmsFront > 0)
+    json.add("rms_visible_minus_front_relative", sim::spatialRms(visibleFront.vx, visibleFront.vz, &interior) / rmsFront);
+  else
+    json.addRaw("rms_visible_minus_front_relative", "null");
   json.add("rms_solids_flux", sim::spatialRms(flux.vx, flux.vz, &interior));
   writeHistograms(dir_, "piv", piv, json);
   writeHistograms(dir_, "particle_front", front, json);

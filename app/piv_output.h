@@ -59,7 +59,7 @@ class PivOutput {
   sim::PivField grid_, lastField_;
   std::vector<sim::PivField> fields_;
   std::vector<double> pairTimes_;      // [s] Δt of each pair
-  sim::FieldAverage pivMean_, front_, depth_, flux_;
+  sim::FieldAverage pivMean_, front_, depth_, visible_, flux_;
   double pivSeconds_ = 0, renderSeconds_ = 0, rmsDifference_ = 0;
 };
 

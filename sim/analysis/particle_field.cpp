@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -66,12 +67,67 @@ ParticleSnapshot takeSnapshot(const State& state, double zShift) {
   return s;
 }
 
+namespace {
+
+// ParticleLayer::Visible: per subsample (sub x sub per pixel) the id of the particle whose surface
+// the front camera (looking along +y, orthographic) meets first, -1 for background; then the mean
+// displacement over the window's subsamples.
+VelocityGrid visibleField(const ParticleSnapshot& a, const ParticleSnapshot& b, const PixelMapping& m,
+                          const PivField& grid, VelocityGrid g, double dt) {
+  const int sub = 2, w = m.width * sub, h = m.height * sub;
+  std::vector<int> id(size_t(w) * h, -1);
+  std::vector<double> depth(size_t(w) * h, std::numeric_limits<double>::infinity());
+  const size_t ids = std::min(a.radius.size(), b.radius.size());
+  const double s = m.pixelsPerMeter * sub;  // subsamples per metre
+  for (size_t q = 0; q < ids; ++q) {
+    const double r = a.radius[q];
+    if (r <= 0 || b.radius[q] <= 0) continue;
+    const Vec3& p = a.position[q];
+    // subsample (u, v) has its centre at x = xLeft + (u + 0.5) / s, z = zTop - (v + 0.5) / s
+    const double cu = (p.x - m.xLeft) * s - 0.5, cv = (m.zTop - (p.z + a.zShift)) * s - 0.5, rr = r * s;
+    for (int v = std::max(0, int(std::ceil(cv - rr))); v <= std::min(h - 1, int(std::floor(cv + rr))); ++v)
+      for (int u = std::max(0, int(std::ceil(cu - rr))); u <= std::min(w - 1, int(std::floor(cu + rr))); ++u) {
+        const double rho2 = ((u - cu) * (u - cu) + (v - cv) * (v - cv)) / (s * s);
+        if (rho2 > r * r) continue;
+        const double front = p.y - std::sqrt(r * r - rho2);
+        const size_t k = size_t(v) * w + u;
+        if (front < depth[k]) depth[k] = front, id[k] = int(q);
+      }
+  }
+  const int n = grid.windowSize;
+  for (int j = 0; j < grid.ny; ++j)
+    for (int i = 0; i < grid.nx; ++i) {
+      const int k = grid.index(i, j), x0 = (grid.originX + i * grid.step) * sub, y0 = (grid.originY + j * grid.step) * sub;
+      double sx = 0, sz = 0, count = 0;
+      for (int v = y0; v < std::min(h, y0 + n * sub); ++v)
+        for (int u = x0; u < std::min(w, x0 + n * sub); ++u) {
+          const int q = id[size_t(v) * w + u];
+          if (q < 0) continue;
+          sx += b.position[q].x - a.position[q].x;
+          sz += b.position[q].z + b.zShift - a.position[q].z - a.zShift;
+          count += 1;
+        }
+      if (count == 0) continue;
+      g.vx[k] = sx / (count * dt);
+      g.vz[k] = sz / (count * dt);
+      g.weight[k] = count / (sub * sub);  // visible particle pixels in the window
+      g.valid[k] = 1;
+    }
+  return g;
+}
+
+}  // namespace
+
 VelocityGrid particleField(const Model& model, const ParticleSnapshot& a, const ParticleSnapshot& b,
                            const PixelMapping& mapping, const PivField& grid, ParticleLayer layer,
                            bool flux) {
   VelocityGrid g = emptyGrid(grid, mapping);
   const double dt = b.time - a.time;
   if (dt <= 0) throw std::invalid_argument("particleField: snapshots out of order");
+  if (layer == ParticleLayer::Visible) {
+    if (flux) throw std::invalid_argument("particleField: no flux field for the visible layer");
+    return visibleField(a, b, mapping, grid, std::move(g), dt);
+  }
   std::vector<double> volume(g.size(), 0.0);
   const int n = grid.windowSize, step = grid.step;
   const size_t ids = std::min(a.radius.size(), b.radius.size());

@@ -41,7 +41,11 @@ ParticleSnapshot takeSnapshot(const State& state, double zShift = 0);
 void saveSnapshot(ArchiveWriter& out, const ParticleSnapshot& snapshot);  // checkpoint (sim/checkpoint.h)
 void loadSnapshot(ArchiveReader& in, ParticleSnapshot& snapshot);
 
-enum class ParticleLayer { Front, Depth };  // centre within one diameter of y = 0 | all
+// Front: centre within one diameter of y = 0 (eqs. 3.4-3.5, the thesis's comparison); Depth: all;
+// Visible: every particle weighted by the pixels of the window where the front camera sees its
+// surface first (at snapshot a; mobile particles only, glued wall beads are not in the snapshot),
+// i.e. the particle average of what the PIV images show, second-layer beads in gaps included.
+enum class ParticleLayer { Front, Depth, Visible };
 
 // One velocity field on the window grid in SI units; k = j * nx + i as in PivField.
 struct VelocityGrid {

@@ -85,11 +85,13 @@ int runBed(const fs::path& dir, double time, int cycles, std::string& summary, d
 
 void printV3(const char* name, const std::string& s, double wall) {
   std::printf("%s: %g pairs, %g interior windows: RMS front-layer particle field %.4g m/s, PIV %.4g m/s, "
-              "RMS difference %.4g m/s = %.1f %% (%.1f %% without the PIV validity criterion); outliers %.1f %%; "
-              "PIV %.0f windows/s; run %.1f s\n",
+              "RMS difference %.4g m/s = %.1f %% (%.1f %% without the PIV validity criterion); against the visible "
+              "particles %.1f %%, visible vs front layer %.1f %%; outliers %.1f %%; PIV %.0f windows/s; run %.1f s\n",
               name, jsonNumber(s, "pairs"), jsonNumber(s, "interior_windows"), jsonNumber(s, "rms_particle_front"),
               jsonNumber(s, "rms_piv"), jsonNumber(s, "rms_difference"), 100 * jsonNumber(s, "rms_difference_relative"),
-              100 * jsonNumber(s, "rms_difference_relative_without_validity"), 100 * jsonNumber(s, "outlier_fraction"),
+              100 * jsonNumber(s, "rms_difference_relative_without_validity"),
+              100 * jsonNumber(s, "rms_difference_visible_relative"), 100 * jsonNumber(s, "rms_visible_minus_front_relative"),
+              100 * jsonNumber(s, "outlier_fraction"),
               jsonNumber(s, "piv_windows_per_s"), wall);
 }
 
@@ -99,7 +101,7 @@ TEST(PivOutputTest, RunWritesImagesFieldsHistogramsAndAReducedV3) {
   double wall = 0;
   ASSERT_EQ(runBed(dir, 1.0, 10, summary, wall), 0) << slurp(dir / "log.txt");
   const fs::path piv = dir / "piv";
-  for (const char* f : {"piv_field.csv", "particle_front.csv", "particle_depth.csv", "solids_flux.csv",
+  for (const char* f : {"piv_field.csv", "particle_front.csv", "particle_depth.csv", "particle_visible.csv", "solids_flux.csv",
                         "difference.csv", "histogram_vx_piv.csv", "histogram_vz_piv.csv",
                         "histogram_vx_particle_front.csv", "histogram_vz_particle_front.csv", "profiles_piv.csv",
                         "profiles_particle_front.csv", "vectors_last_pair.png", "correlation_mosaic_last_pair.png",

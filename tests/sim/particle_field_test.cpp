@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace vibrobed::sim {
@@ -63,6 +65,33 @@ TEST(ParticleFieldTest, UniformDisplacementFrontLayerAndFlux) {
   EXPECT_NEAR(mean.mean().vz[0], -0.05, 1e-12);
   EXPECT_EQ(mean.mean().weight[0], 2);
   EXPECT_NEAR(difference(front, front).vx[3], 0, 1e-15);
+}
+
+// ParticleLayer::Visible weights each particle by the pixels where the front camera sees it first:
+// a bead right behind a front bead of the same size is hidden; behind a smaller one its ring shows.
+TEST(ParticleFieldTest, VisibleLayerCountsWhatTheCameraSees) {
+  for (double backRadius : {0.001, 0.002}) {
+    Bed b;
+    for (int i = 0; i < b.state.nParticles; ++i)
+      if (i % 2) b.state.position[i] = b.state.position[i - 1] + Vec3{0, 0.007, 0}, b.state.radius[i] = backRadius;
+    const ParticleSnapshot a = takeSnapshot(b.state);
+    for (int i = 0; i < b.state.nParticles; ++i) b.state.position[i] += Vec3{i % 2 ? -0.003 : 0.001, 0, 0};
+    b.state.time = 0.1;
+    const ParticleSnapshot c = takeSnapshot(b.state);
+    const PivField grid = pivWindowGrid(100, 100, PivOptions{});
+    const VelocityGrid v = particleField(b.model, a, c, b.mapping, grid, ParticleLayer::Visible);
+    // hidden: the front beads' 0.01 m/s; a ring of 3/4 of the back bead's disc: (0.01 - 3 * 0.03) / 4
+    const double expected = backRadius < 0.0015 ? 0.01 : (0.01 - 3 * 0.03) / 4;
+    double worst = 0;
+    for (size_t k = 0; k < v.size(); ++k) {
+      ASSERT_TRUE(v.valid[k]);
+      worst = std::max(worst, std::abs(v.vx[k] - expected));
+      EXPECT_NEAR(v.vz[k], 0, 1e-12);
+    }
+    std::printf("visible layer, back bead radius %g mm: vx %.5f m/s expected %.5f, worst window off by %.5f\n",
+                backRadius * 1e3, v.vx[0], expected, worst);
+    EXPECT_LT(worst, backRadius < 0.0015 ? 1e-12 : 0.1 * std::abs(expected));
+  }
 }
 
 TEST(ParticleFieldTest, PivVelocityTurnsImageYIntoUpwardZ) {
