@@ -28,6 +28,8 @@ namespace vibrobed::app {
 
 namespace {
 
+bool gProgressOpen = false;  // a progress line without its newline is on stderr
+
 void progress(double t, double end, double wall, bool final) {
   const double done = end > 0 ? std::clamp(t / end, 0.0, 1.0) : 1.0;
   const double simulated = std::max(t, 0.0);
@@ -36,6 +38,7 @@ void progress(double t, double end, double wall, bool final) {
   std::fprintf(stderr, "\r  %5.1f %%  t = %.4f s  sim/wall = %.3g  ETA %.0f s   %s", 100 * done, t, ratio, eta,
                final ? "\n" : "");
   std::fflush(stderr);
+  gProgressOpen = !final;
 }
 
 // SIGINT / SIGTERM: finish the step, write the checkpoint (if the run keeps one), the summary and the
@@ -272,6 +275,12 @@ void registerRunCommand(CLI::App& root, int& exitCode) {
   addFrameOptions(*cmd, opt->frames);
   addPivRunOptions(*cmd, opt->piv);
   cmd->callback([opt, &exitCode]() { exitCode = runHeadless(*opt); });
+}
+
+void printRunNotice(const std::string& line) {
+  std::fprintf(stderr, "%s%s\n", gProgressOpen ? "\n" : "", line.c_str());
+  std::fflush(stderr);
+  gProgressOpen = false;
 }
 
 }  // namespace vibrobed::app

@@ -25,4 +25,8 @@ struct RunOptions {
 // 128 + signal when SIGINT / SIGTERM stopped a checkpointing run (checkpoint written).
 int runHeadless(const RunOptions& options);
 
+// A line for stderr during a run ("vibrobed: notice: ..."): ends the progress line first if one
+// is open, so the notice starts on its own line and the progress goes on below it.
+void printRunNotice(const std::string& line);
+
 }  // namespace vibrobed::app

@@ -1,6 +1,7 @@
 // Velocity-field analysis (thesis §3.4.2 table 3.1, §5.6.2 eq. 5.2) and impact analysis (§6.4,
 // table 6.2) of `vibrobed run`, sampled while the run goes and written at its end.
 #include "app/scene_analysis.h"
+#include "app/headless_run.h"
 
 #include <algorithm>
 #include <cmath>
@@ -162,11 +163,14 @@ void ImpactAnalysis::afterStep(const sim::Model& model, const sim::State& state)
     if (n > 0) {
       bedRms_ = std::sqrt(sum / n);
       bedRmsLimit_ = 0.1 * std::sqrt(sim::norm(model.gravity) * dMean / n);
-      if (bedRms_ > bedRmsLimit_)
-        std::fprintf(stderr,
-                     "vibrobed: notice: the bed still moves at the release (t = %.4g s): RMS bead velocity %.3g m/s "
-                     "> 0.1 sqrt(g d) = %.3g m/s; a longer packing.settle_time lets it come to rest first\n",
-                     state.time, bedRms_, bedRmsLimit_);
+      if (bedRms_ > bedRmsLimit_) {
+        char line[320];
+        std::snprintf(line, sizeof line,
+                      "vibrobed: notice: the bed still moves at the release (t = %.4g s): RMS bead velocity %.3g m/s "
+                      "> 0.1 sqrt(g d) = %.3g m/s; a longer packing.settle_time lets it come to rest first",
+                      state.time, bedRms_, bedRmsLimit_);
+        printRunNotice(line);
+      }
     }
   }
   const sim::Vec3 p = state.position[I], v = state.velocity[I];
