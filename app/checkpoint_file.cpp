@@ -14,7 +14,7 @@ namespace vibrobed::app {
 
 namespace {
 
-constexpr char kMagic[8] = {'V', 'B', 'C', 'K', 'P', 'T', '0', '1'};
+constexpr char kMagic[8] = {'V', 'B', 'C', 'K', 'P', 'T', '0', '2'};  // 02: split-half field averages
 
 std::string readAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

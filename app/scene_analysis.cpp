@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "sim/analysis/velocity_field.h"
 #include "sim/dem/intruder.h"
@@ -59,6 +62,21 @@ void FieldAnalysis::afterStep(const sim::Model& model, const sim::State& state) 
   next_ += spacing_;
 }
 
+void FieldAnalysis::addBlock(const sim::VelocityGrid& v) {
+  if (blocks_.empty() || blocks_.back().fields() >= blockSize_) {
+    if (blocks_.size() == kMaxBlocks) {
+      for (size_t k = 0; k < kMaxBlocks / 2; ++k) {
+        blocks_[k] = blocks_[2 * k];
+        blocks_[k].merge(blocks_[2 * k + 1]);
+      }
+      blocks_.resize(kMaxBlocks / 2);
+      blockSize_ *= 2;
+    }
+    blocks_.emplace_back();
+  }
+  blocks_.back().add(v);
+}
+
 void FieldAnalysis::capture(const sim::Model& model, const sim::State& state) {
   const sim::ParticleLayer layer = model.analysis.frontLayer ? sim::ParticleLayer::Front : sim::ParticleLayer::Depth;
   sim::ParticleSnapshot now = sim::takeSnapshot(state);
@@ -68,12 +86,16 @@ void FieldAnalysis::capture(const sim::Model& model, const sim::State& state) {
     ahead.time += 1.0;
     for (int i = 0; i < state.nParticles; ++i)
       if (state.invMass[i] > 0) ahead.position[state.id[i]] += state.velocity[i];
-    velocity_.add(sim::particleField(model, now, ahead, mapping_, grid_, layer));
+    const sim::VelocityGrid v = sim::particleField(model, now, ahead, mapping_, grid_, layer);
+    velocity_.add(v);
+    addBlock(v);
     flux_.add(sim::particleField(model, now, ahead, mapping_, grid_, layer, true));
     return;
   }
   if (havePrevious_) {
-    velocity_.add(sim::particleField(model, previous_, now, mapping_, grid_, layer));
+    const sim::VelocityGrid v = sim::particleField(model, previous_, now, mapping_, grid_, layer);
+    velocity_.add(v);
+    addBlock(v);
     flux_.add(sim::particleField(model, previous_, now, mapping_, grid_, layer, true));
   }
   previous_ = std::move(now);
@@ -115,8 +137,31 @@ void FieldAnalysis::write(const sim::Model& model, const std::string& dir, JsonO
   summary.add("convection_strength", hz.p90 - hz.p10);  // table 3.1: the 10-90 % range of v_z
   summary.add("field_rms", sim::spatialRms(v.vx, v.vz, &mask));  // eq. 5.2
   summary.add("flux_rms", sim::spatialRms(f.vx, f.vz, &mask));
-  std::fprintf(stderr, "vibrobed: velocity field over %d samples, %d windows: v_z 10-90 %% range %.4g m/s, RMS %.4g m/s\n",
-               velocity_.fields(), windows, hz.p90 - hz.p10, sim::spatialRms(v.vx, v.vz, &mask));
+  // split halves: the two half-time averages differ by twice the sampling noise of the whole one
+  double noise = -1;
+  sim::FieldAverage halves[2];  // the blocks up to the one nearest the middle sample, the rest
+  for (const sim::FieldAverage& block : blocks_) {
+    const int before = halves[0].fields();
+    const bool first = std::abs(before + block.fields() - 0.5 * velocity_.fields()) <
+                       std::abs(before - 0.5 * velocity_.fields());
+    halves[first && halves[1].fields() == 0 ? 0 : 1].merge(block);
+  }
+  if (halves[0].fields() > 0 && halves[1].fields() > 0) {
+    const sim::VelocityGrid a = halves[0].mean(), b = halves[1].mean();
+    std::vector<uint8_t> both = mask;
+    for (size_t k = 0; k < both.size(); ++k) both[k] = both[k] && a.valid[k] && b.valid[k];
+    const sim::VelocityGrid d = sim::difference(a, b);
+    noise = 0.5 * sim::spatialRms(d.vx, d.vz, &both);
+    summary.add("field_rms_first_half", sim::spatialRms(a.vx, a.vz, &both));
+    summary.add("field_rms_second_half", sim::spatialRms(b.vx, b.vz, &both));
+    summary.add("field_rms_noise", noise);
+  } else {
+    summary.addRaw("field_rms_noise", "null");
+  }
+  char noiseText[64] = "";
+  if (noise >= 0) std::snprintf(noiseText, sizeof noiseText, " (sampling noise %.2g m/s)", noise);
+  std::fprintf(stderr, "vibrobed: velocity field over %d samples, %d windows: v_z 10-90 %% range %.4g m/s, RMS %.4g m/s%s\n",
+               velocity_.fields(), windows, hz.p90 - hz.p10, sim::spatialRms(v.vx, v.vz, &mask), noiseText);
 }
 
 ImpactAnalysis::ImpactAnalysis(const sim::Model& model) {
@@ -219,6 +264,9 @@ void FieldAnalysis::save(sim::ArchiveWriter& out) const {
   sim::saveSnapshot(out, previous_);
   velocity_.save(out);
   flux_.save(out);
+  out.pod(blockSize_);
+  out.pod(uint64_t(blocks_.size()));
+  for (const sim::FieldAverage& b : blocks_) b.save(out);
 }
 
 void FieldAnalysis::load(sim::ArchiveReader& in) {
@@ -228,6 +276,12 @@ void FieldAnalysis::load(sim::ArchiveReader& in) {
   sim::loadSnapshot(in, previous_);
   velocity_.load(in);
   flux_.load(in);
+  in.pod(blockSize_);
+  uint64_t n = 0;
+  in.pod(n);
+  if (n > kMaxBlocks) throw std::runtime_error("checkpoint: " + std::to_string(n) + " field blocks (at most 32)");
+  blocks_.assign(n, sim::FieldAverage{});
+  for (sim::FieldAverage& b : blocks_) b.load(in);
 }
 
 void ImpactAnalysis::save(sim::ArchiveWriter& out) const {

@@ -21,7 +21,9 @@ class FieldAnalysis {
   bool enabled() const { return enabled_; }
   void afterStep(const sim::Model& model, const sim::State& state);
   // velocity_field.csv, flux_field.csv, histogram_vx.csv, histogram_vz.csv; summary keys
-  // convection_vz_p10 / _p90 / convection_strength (table 3.1), field_rms / flux_rms (eq. 5.2).
+  // convection_vz_p10 / _p90 / convection_strength (table 3.1), field_rms / flux_rms (eq. 5.2),
+  // and field_rms_noise: the RMS over the analysed windows of half the difference between the
+  // fields of the first and the second half of the samples, the sampling noise of the average.
   void write(const sim::Model& model, const std::string& dir, JsonObject& summary) const;
   // The windows analysed: in [field_z_min, field_z_max] and holding at least a quarter of the
   // fullest window's mean particle count (the bed, not the dilute top or the freeboard).
@@ -39,6 +41,12 @@ class FieldAnalysis {
   sim::ParticleSnapshot previous_;
   bool havePrevious_ = false;
   sim::FieldAverage velocity_, flux_;
+  void addBlock(const sim::VelocityGrid& v);
+  // the velocity samples in consecutive blocks of blockSize_ samples (at most kMaxBlocks; when
+  // full, neighbours merge and the size doubles), to split the samples into halves at the end
+  static constexpr size_t kMaxBlocks = 32;
+  std::vector<sim::FieldAverage> blocks_;
+  int blockSize_ = 1;
 };
 
 // With an [intruder]: its trajectory every output interval from the release (trajectory.csv), the

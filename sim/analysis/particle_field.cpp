@@ -200,6 +200,22 @@ void FieldAverage::add(const VelocityGrid& f) {
   ++fields_;
 }
 
+void FieldAverage::merge(const FieldAverage& other) {
+  if (other.fields_ == 0) return;
+  if (fields_ == 0) {
+    *this = other;
+    return;
+  }
+  if (other.sum_.size() != sum_.size()) throw std::invalid_argument("FieldAverage: fields on different grids");
+  for (size_t k = 0; k < sum_.size(); ++k) {
+    sum_.vx[k] += other.sum_.vx[k];
+    sum_.vz[k] += other.sum_.vz[k];
+    sum_.weight[k] += other.sum_.weight[k];
+    particles_[k] += other.particles_[k];
+  }
+  fields_ += other.fields_;
+}
+
 VelocityGrid FieldAverage::mean() const {
   VelocityGrid m = sum_;
   for (size_t k = 0; k < m.size(); ++k) {

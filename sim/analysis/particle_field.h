@@ -71,6 +71,7 @@ VelocityGrid pivVelocity(const PivField& field, const PixelMapping& mapping, dou
 class FieldAverage {
  public:
   void add(const VelocityGrid& field);
+  void merge(const FieldAverage& other);  // as if other's fields had been added here
   VelocityGrid mean() const;  // weight = number of fields that contributed
   std::vector<double> meanWeight() const;  // mean instantaneous weight (particles per window)
   int fields() const { return fields_; }

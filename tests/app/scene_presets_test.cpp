@@ -76,8 +76,14 @@ TEST(ScenePresets, GasVibroSmallGivesAnRms) {
   const std::string s = runPreset("gas-vibro-small", out);
   ASSERT_NE(s.find("\"status\": \"completed\""), std::string::npos) << s;
   const double rms = number(s, "field_rms"), flux = number(s, "flux_rms");
-  std::printf("gas-vibro-small: %g sampled fields, RMS velocity %.4g m/s, RMS flux %.4g m/s\n", number(s, "field_samples"), rms, flux);
+  const double noise = number(s, "field_rms_noise");
+  std::printf("gas-vibro-small: %g sampled fields, RMS velocity %.4g m/s (halves %.4g, %.4g; sampling noise %.4g m/s), "
+              "RMS flux %.4g m/s\n", number(s, "field_samples"), rms, number(s, "field_rms_first_half"),
+              number(s, "field_rms_second_half"), noise, flux);
   EXPECT_TRUE(std::isfinite(rms));
+  // ten samples of a bubbling bed: the split-half noise is of the order of the field itself
+  EXPECT_GT(noise, 0.0);
+  EXPECT_LT(noise, 2 * rms);
   EXPECT_GT(rms, 0.0);
   EXPECT_LT(flux, rms);  // the flux is eps_s v (table 5.3 < table 5.4)
   EXPECT_GE(number(s, "field_samples"), 9);
