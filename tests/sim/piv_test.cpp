@@ -71,14 +71,15 @@ struct V1Case {
 // statistic over few independent windows: at N = 32 eight 256 x 256 pairs give about 500, so its
 // own scatter is about 3 %; the 2-3 px case, whose target is closest, averages 24 pairs (the first
 // eight alone give 0.0258 px, 48 pairs 0.0235 px).
+const V1Case kV1Cases[] = {{Seeding::Small, 32, 0.025, WindowShift::Integer, 24},
+                           {Seeding::Large, 32, 0.10, WindowShift::Deform, 8},
+                           {Seeding::Beads, 32, 0.035, WindowShift::Deform, 8},
+                           {Seeding::Small, 64, 0.012, WindowShift::Integer, 16},
+                           {Seeding::Large, 64, 0.055, WindowShift::Deform, 8},
+                           {Seeding::Beads, 64, 0.022, WindowShift::Deform, 8}};
+
 TEST(Piv, V1UniformSubpixelShifts) {
-  const V1Case cases[] = {{Seeding::Small, 32, 0.025, WindowShift::Integer, 24},
-                          {Seeding::Large, 32, 0.10, WindowShift::Deform, 8},
-                          {Seeding::Beads, 32, 0.035, WindowShift::Deform, 8},
-                          {Seeding::Small, 64, 0.012, WindowShift::Integer, 16},
-                          {Seeding::Large, 64, 0.055, WindowShift::Deform, 8},
-                          {Seeding::Beads, 64, 0.022, WindowShift::Deform, 8}};
-  for (const V1Case& c : cases) {
+  for (const V1Case& c : kV1Cases) {
     for (WindowShift method : {WindowShift::Integer, WindowShift::Deform}) {
       const PivOptions o = options(c.window, c.window / 2, 2, method);
       const ErrorStats s = uniformShiftErrors(c.seeding, o, c.pairs, c.window == 32 ? 256 : 384);
@@ -98,13 +99,7 @@ TEST(Piv, V1UniformSubpixelShifts) {
 // fit needs window deformation; its mean error over the sub-pixel part of the shift stays below
 // 0.02 px (peak locking) for small particles and beads.
 TEST(Piv, V1CentroidPeakMeetsTheTargetsWithoutDeformation) {
-  const V1Case cases[] = {{Seeding::Small, 32, 0.025, WindowShift::Integer, 24},
-                          {Seeding::Large, 32, 0.10, WindowShift::Integer, 8},
-                          {Seeding::Beads, 32, 0.035, WindowShift::Integer, 8},
-                          {Seeding::Small, 64, 0.012, WindowShift::Integer, 16},
-                          {Seeding::Large, 64, 0.055, WindowShift::Integer, 8},
-                          {Seeding::Beads, 64, 0.022, WindowShift::Integer, 8}};
-  for (const V1Case& c : cases) {
+  for (const V1Case& c : kV1Cases) {  // every case with the integer shift, whatever c.method says
     PivOptions o = options(c.window, c.window / 2, 2);
     o.peakFit = PeakFit::Centroid;
     const ErrorStats s = uniformShiftErrors(c.seeding, o, c.pairs, c.window == 32 ? 256 : 384);
