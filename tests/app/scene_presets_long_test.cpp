@@ -164,6 +164,8 @@ TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
 // sharing the 2 cores (docs/validation.md). The box is 20 cm high: when the gas starts, the
 // bed rises as a plug to 13 cm before it breaks up; under a lid at 10.6 cm (twice the bed height,
 // as in the thesis) the plug stayed pinned there without vibration, held up by the gas at 1.5 u_mf.
+// By hand in this box (session 12): 0.0852 / 0.0967 / 0.0999 / 0.1015 m/s, rising, but each step is
+// below the split-half sampling noise (field_rms_noise 0.015-0.023 m/s), so a rerun may reorder them.
 TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
   const std::string common =
       "--set 'box.size=[0.053,0.00609,0.2]' --set species[0].count=19500 --set 'gas.cells=[18,1,49]' "
@@ -177,9 +179,10 @@ TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
   std::vector<double> rms;
   for (size_t k = 0; k < gamma.size(); ++k) {
     rms.push_back(number(s[k], "field_rms"));
-    std::printf("S6 10 Hz, Gamma %g: RMS velocity %.4g m/s (thesis table 5.4: %.3g), RMS flux %.4g m/s (table 5.3: %.3g), %g fields, %g windows\n",
-                gamma[k], rms[k], thesis[k], number(s[k], "flux_rms"), thesisFlux[k], number(s[k], "field_samples"),
-                number(s[k], "field_windows"));
+    std::printf("S6 10 Hz, Gamma %g: RMS velocity %.4g m/s (thesis table 5.4: %.3g; sampling noise %.3g m/s), RMS flux "
+                "%.4g m/s (table 5.3: %.3g), %g fields, %g windows\n",
+                gamma[k], rms[k], thesis[k], number(s[k], "field_rms_noise"), number(s[k], "flux_rms"), thesisFlux[k],
+                number(s[k], "field_samples"), number(s[k], "field_windows"));
   }
   for (size_t k = 1; k < gamma.size(); ++k) EXPECT_GT(rms[k], rms[k - 1]) << "Gamma " << gamma[k] << " vs " << gamma[k - 1];
 }
