@@ -5,8 +5,8 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -198,7 +198,6 @@ double subpixelOffset(float minus, float centre, float plus) {
   return 0;
 }
 
-// Peak, sub-pixel position and peak ratio on a (2r+1)^2 plane.
 // Length of [k - 0.5, k + 0.5] inside [lo, hi] and the centre of that part.
 double cellOverlap(int k, double lo, double hi, double* centre) {
   const double a = std::max(k - 0.5, lo), b = std::min(k + 0.5, hi);
@@ -247,6 +246,8 @@ void centroidPeak(const float* plane, int r, int px, int py, double h, double* p
   }
 }
 
+// Peak, sub-pixel position (3-point fit, or the centroid started from it) and peak ratio on a
+// (2r+1)^2 plane.
 WindowResult findPeak(const float* plane, int r, PeakFit fit, double centroidRadius, double* peakX,
                       double* peakY) {
   const int w = 2 * r + 1;
@@ -387,8 +388,7 @@ void checkPivInput(const GreyImage& a, const GreyImage& b, const PivOptions& o) 
     fail("window size " + std::to_string(n) + " must be a power of two in [16, 128]");
   if (!(o.overlap >= 0 && o.overlap < 1)) fail("overlap must be in [0, 1)");
   if (o.passes < 1) fail("passes must be at least 1");
-  if (o.peakFit == PeakFit::Centroid && !(o.centroidRadius >= 1 && o.centroidRadius <= n / 4.0))
-  {
+  if (o.peakFit == PeakFit::Centroid && !(o.centroidRadius >= 1 && o.centroidRadius <= n / 4.0)) {
     char m[128];
     std::snprintf(m, sizeof m, "centroid half-width %g px must be in [1, N/4] = [1, %g] for %d px windows",
                   o.centroidRadius, n / 4.0, n);
