@@ -209,7 +209,7 @@ double cellOverlap(int k, double lo, double hi, double* centre) {
 // averaged over the square [c - h, c + h]^2, and c is moved to that centroid until it stays put.
 // A constant added to the plane does not move the fixed point (the square is symmetric about c),
 // so the floor subtracted below only keeps the weights positive. Starting from the 3-point
-// estimate in *peakX, *peakY; left there if the square leaves the plane or does not settle.
+// estimate in *peakX, *peakY; left there if the square leaves the plane.
 void centroidPeak(const float* plane, int r, int px, int py, double h, double* peakX, double* peakY) {
   const int w = 2 * r + 1, reach = int(std::ceil(h)) + 2;
   if (px - reach < 0 || py - reach < 0 || px + reach >= w || py + reach >= w) return;
@@ -238,12 +238,10 @@ void centroidPeak(const float* plane, int r, int px, int py, double h, double* p
     const double nx = sx / s, ny = sy / s, move = std::abs(nx - cx) + std::abs(ny - cy);
     cx = nx;
     cy = ny;
-    if (move < 1e-5) {
-      *peakX = cx - r;
-      *peakY = cy - r;
-      return;
-    }
+    if (move < 1e-4) break;  // px, two orders below the estimate's own error
   }
+  *peakX = cx - r;  // settled, or the last step of a slow approach to it
+  *peakY = cy - r;
 }
 
 // Peak, sub-pixel position (3-point fit, or the centroid started from it) and peak ratio on a

@@ -378,7 +378,8 @@ void windowsPerSecond(const Pair& pair, int window, int threads, double* wall, d
   omp_set_num_threads(threads);
   double bestWall = 1e30, bestCpu = 1e30;
   size_t windows = 0;
-  for (int rep = 0; rep < 3; ++rep) {
+  computePiv(pair.a, pair.b, o);  // warm-up, not timed
+  for (int rep = 0; rep < 7; ++rep) {  // best of 7: single runs on this machine vary by up to 1.7x
     const double c0 = threadSeconds();
     const auto t0 = std::chrono::steady_clock::now();
     const PivField f = computePiv(pair.a, pair.b, o);
@@ -401,10 +402,12 @@ TEST(Piv, SpeedWindowsPerSecond) {
                 "%.0f wall on %d threads\n",
                 window, window, cpu1, wall1, wall2, threads);
     if (window == 32) { EXPECT_GE(cpu1, 20000.0); }
-    windowsPerSecond(pair, window, 1, &wall1, &cpu1, PeakFit::Centroid);
-    std::printf("[speed] %dx%d single pass, centroid peak: %.0f windows/s per CPU-second on 1 thread\n", window,
-                window, cpu1);
-    if (window == 32) { EXPECT_GE(cpu1, 20000.0); }
+    double wallC, cpuC;
+    windowsPerSecond(pair, window, 1, &wallC, &cpuC, PeakFit::Centroid);
+    std::printf("[speed] %dx%d single pass, centroid peak: %.0f windows/s per CPU-second on 1 thread (%.2f of the "
+                "Gaussian fit's)\n", window, window, cpuC, cpuC / cpu1);
+    // the option costs at most ~40 % more per window (measured 0.85-1.27 of the Gaussian rate side by side)
+    EXPECT_GE(cpuC, 0.7 * cpu1) << window;
   }
   omp_set_num_threads(omp_get_num_procs());
 }
