@@ -406,7 +406,7 @@ TEST(Piv, SpeedWindowsPerSecond) {
     windowsPerSecond(pair, window, 1, &wallC, &cpuC, PeakFit::Centroid);
     std::printf("[speed] %dx%d single pass, centroid peak: %.0f windows/s per CPU-second on 1 thread (%.2f of the "
                 "Gaussian fit's)\n", window, window, cpuC, cpuC / cpu1);
-    // the option costs at most ~40 % more per window (measured 0.85-1.27 of the Gaussian rate side by side)
+    // the option costs at most ~40 % more per window (measured 0.94-1.34 of the Gaussian rate side by side)
     EXPECT_GE(cpuC, 0.7 * cpu1) << window;
   }
   omp_set_num_threads(omp_get_num_procs());
