@@ -172,10 +172,13 @@ void PivOutput::finish(const sim::Model& model) {
   json.add("rms_piv", rmsPiv);
   json.add("rms_difference", rmsDifference_);
   // no interior (the bed loose at this phase, or no packed region): the comparison is undefined, not 0
-  if (interiorCount > 0 && rmsFront > 0)
-    json.add("rms_difference_relative", rmsDifference_ / rmsFront);
-  else
-    json.addRaw("rms_difference_relative", "null");
+  auto addRelative = [&](const char* key, double difference, double reference) {
+    if (interiorCount > 0 && reference > 0)
+      json.add(key, difference / reference);
+    else
+      json.addRaw(key, "null");
+  };
+  addRelative("rms_difference_relative", rmsDifference_, rmsFront);
   const double rmsFrontBed = sim::spatialRms(front.vx, front.vz, &bed);
   json.add("rms_difference_relative_without_validity", rmsFrontBed > 0 ? sim::spatialRms(diff.vx, diff.vz, &bed) / rmsFrontBed : 0.0);
   json.add("rms_particle_depth", sim::spatialRms(depth.vx, depth.vz, &interior));
@@ -183,15 +186,9 @@ void PivOutput::finish(const sim::Model& model) {
   const double rmsVisible = sim::spatialRms(visible.vx, visible.vz, &interior);
   const sim::VelocityGrid diffVisible = sim::difference(piv, visible);
   json.add("rms_particle_visible", rmsVisible);
-  if (interiorCount > 0 && rmsVisible > 0)
-    json.add("rms_difference_visible_relative", sim::spatialRms(diffVisible.vx, diffVisible.vz, &interior) / rmsVisible);
-  else
-    json.addRaw("rms_difference_visible_relative", "null");
+  addRelative("rms_difference_visible_relative", sim::spatialRms(diffVisible.vx, diffVisible.vz, &interior), rmsVisible);
   const sim::VelocityGrid visibleFront = sim::difference(visible, front);
-  if (interiorCount > 0 && rmsFront > 0)
-    json.add("rms_visible_minus_front_relative", sim::spatialRms(visibleFront.vx, visibleFront.vz, &interior) / rmsFront);
-  else
-    json.addRaw("rms_visible_minus_front_relative", "null");
+  addRelative("rms_visible_minus_front_relative", sim::spatialRms(visibleFront.vx, visibleFront.vz, &interior), rmsFront);
   json.add("rms_solids_flux", sim::spatialRms(flux.vx, flux.vz, &interior));
   writeHistograms(dir_, "piv", piv, json);
   writeHistograms(dir_, "particle_front", front, json);

@@ -63,6 +63,7 @@ void FieldAnalysis::afterStep(const sim::Model& model, const sim::State& state) 
 }
 
 void FieldAnalysis::addBlock(const sim::VelocityGrid& v) {
+  velocity_.add(v);
   if (blocks_.empty() || blocks_.back().fields() >= blockSize_) {
     if (blocks_.size() == kMaxBlocks) {
       for (size_t k = 0; k < kMaxBlocks / 2; ++k) {
@@ -86,16 +87,12 @@ void FieldAnalysis::capture(const sim::Model& model, const sim::State& state) {
     ahead.time += 1.0;
     for (int i = 0; i < state.nParticles; ++i)
       if (state.invMass[i] > 0) ahead.position[state.id[i]] += state.velocity[i];
-    const sim::VelocityGrid v = sim::particleField(model, now, ahead, mapping_, grid_, layer);
-    velocity_.add(v);
-    addBlock(v);
+    addBlock(sim::particleField(model, now, ahead, mapping_, grid_, layer));
     flux_.add(sim::particleField(model, now, ahead, mapping_, grid_, layer, true));
     return;
   }
   if (havePrevious_) {
-    const sim::VelocityGrid v = sim::particleField(model, previous_, now, mapping_, grid_, layer);
-    velocity_.add(v);
-    addBlock(v);
+    addBlock(sim::particleField(model, previous_, now, mapping_, grid_, layer));
     flux_.add(sim::particleField(model, previous_, now, mapping_, grid_, layer, true));
   }
   previous_ = std::move(now);

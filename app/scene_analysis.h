@@ -41,7 +41,7 @@ class FieldAnalysis {
   sim::ParticleSnapshot previous_;
   bool havePrevious_ = false;
   sim::FieldAverage velocity_, flux_;
-  void addBlock(const sim::VelocityGrid& v);
+  void addBlock(const sim::VelocityGrid& v);  // one velocity sample: into velocity_ and the blocks
   // the velocity samples in consecutive blocks of blockSize_ samples (at most kMaxBlocks; when
   // full, neighbours merge and the size doubles), to split the samples into halves at the end
   static constexpr size_t kMaxBlocks = 32;
