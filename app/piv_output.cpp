@@ -107,10 +107,16 @@ void PivOutput::capture(const sim::Model& model, const sim::State& state) {
     pivSeconds_ += seconds(pivStart);
     const sim::PixelMapping& m = imager_->camera().mapping;
     const double dt = snapshot.time - previous_.time;
+    const int half = 2 * int(fields_.size()) < int(times_.size()) - 1 ? 0 : 1;
     fields_.push_back(field);
     pairTimes_.push_back(dt);
-    pivMean_.add(sim::pivVelocity(field, m, dt));
-    front_.add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Front));
+    const sim::VelocityGrid fromImages = sim::pivVelocity(field, m, dt);
+    const sim::VelocityGrid fromParticles =
+        sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Front);
+    pivMean_.add(fromImages);
+    front_.add(fromParticles);
+    pivHalf_[half].add(fromImages);
+    frontHalf_[half].add(fromParticles);
     depth_.add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Depth));
     visible_.add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Visible));
     flux_.add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Depth, true));
@@ -190,6 +196,21 @@ void PivOutput::finish(const sim::Model& model) {
   const sim::VelocityGrid visibleFront = sim::difference(visible, front);
   addRelative("rms_visible_minus_front_relative", sim::spatialRms(visibleFront.vx, visibleFront.vz, &interior), rmsFront);
   json.add("rms_solids_flux", sim::spatialRms(flux.vx, flux.vz, &interior));
+  // sampling noise of the averages from their halves: a difference no larger is not resolved
+  double differenceNoise = -1;
+  if (pivHalf_[0].fields() > 0 && pivHalf_[1].fields() > 0) {
+    differenceNoise = sim::splitHalfNoise(sim::difference(pivHalf_[0].mean(), frontHalf_[0].mean()),
+                                          sim::difference(pivHalf_[1].mean(), frontHalf_[1].mean()), interior);
+    const double frontNoise = sim::splitHalfNoise(frontHalf_[0].mean(), frontHalf_[1].mean(), interior);
+    if (frontNoise >= 0) json.add("rms_particle_front_noise", frontNoise);
+  }
+  if (differenceNoise >= 0) {
+    json.add("rms_difference_noise", differenceNoise);
+    addRelative("rms_difference_noise_relative", differenceNoise, rmsFront);
+  } else {
+    json.addRaw("rms_difference_noise", "null");
+    json.addRaw("rms_difference_noise_relative", "null");
+  }
   writeHistograms(dir_, "piv", piv, json);
   writeHistograms(dir_, "particle_front", front, json);
   json.add("render_seconds", renderSeconds_);
@@ -215,11 +236,14 @@ void PivOutput::finish(const sim::Model& model) {
                  "valid in 90 %% of the pairs; outliers %.0f %%): at phase %g deg the bed may be in flight, try "
                  "another --piv-phase\n",
                  100.0 * invalid / double(fields_.size() * grid_.size()), options_.phaseDegrees);
+  char noiseText[64] = "";
+  if (differenceNoise >= 0 && rmsFront > 0)
+    std::snprintf(noiseText, sizeof noiseText, ", sampling noise %.1f %%", 100 * differenceNoise / rmsFront);
   std::fprintf(stderr,
                "vibrobed: PIV %zu pairs (%dx%d px, %d windows): RMS particle front %.4g m/s, PIV %.4g m/s, "
-               "difference %.4g m/s (%.1f %%) over %d interior windows; wrote %s\n",
+               "difference %.4g m/s (%.1f %%%s) over %d interior windows; wrote %s\n",
                fields_.size(), m.width, m.height, int(grid_.size()), rmsFront, rmsPiv, rmsDifference_,
-               rmsFront > 0 ? 100 * rmsDifference_ / rmsFront : 0.0, interiorCount, dir_.c_str());
+               rmsFront > 0 ? 100 * rmsDifference_ / rmsFront : 0.0, noiseText, interiorCount, dir_.c_str());
 }
 
 }  // namespace vibrobed::app

@@ -60,6 +60,7 @@ class PivOutput {
   std::vector<sim::PivField> fields_;
   std::vector<double> pairTimes_;      // [s] Δt of each pair
   sim::FieldAverage pivMean_, front_, depth_, visible_, flux_;
+  sim::FieldAverage pivHalf_[2], frontHalf_[2];  // the first and second half of the pairs
   double pivSeconds_ = 0, renderSeconds_ = 0, rmsDifference_ = 0;
 };
 

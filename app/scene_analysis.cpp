@@ -147,14 +147,14 @@ void FieldAnalysis::write(const sim::Model& model, const std::string& dir, JsonO
     const sim::VelocityGrid a = halves[0].mean(), b = halves[1].mean();
     std::vector<uint8_t> both = mask;
     for (size_t k = 0; k < both.size(); ++k) both[k] = both[k] && a.valid[k] && b.valid[k];
-    const sim::VelocityGrid d = sim::difference(a, b);
-    noise = 0.5 * sim::spatialRms(d.vx, d.vz, &both);
+    noise = sim::splitHalfNoise(a, b, both);
     summary.add("field_rms_first_half", sim::spatialRms(a.vx, a.vz, &both));
     summary.add("field_rms_second_half", sim::spatialRms(b.vx, b.vz, &both));
-    summary.add("field_rms_noise", noise);
-  } else {
-    summary.addRaw("field_rms_noise", "null");
   }
+  if (noise >= 0)
+    summary.add("field_rms_noise", noise);
+  else
+    summary.addRaw("field_rms_noise", "null");
   char noiseText[64] = "";
   if (noise >= 0) std::snprintf(noiseText, sizeof noiseText, " (sampling noise %.2g m/s)", noise);
   std::fprintf(stderr, "vibrobed: velocity field over %d samples, %d windows: v_z 10-90 %% range %.4g m/s, RMS %.4g m/s%s\n",

@@ -8,6 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "sim/analysis/velocity_field.h"
+
 namespace vibrobed::sim {
 namespace {
 
@@ -240,6 +242,15 @@ VelocityGrid difference(const VelocityGrid& a, const VelocityGrid& b) {
     d.vz[k] = d.valid[k] ? a.vz[k] - b.vz[k] : 0.0;
   }
   return d;
+}
+
+double splitHalfNoise(const VelocityGrid& a, const VelocityGrid& b, const std::vector<uint8_t>& mask) {
+  const VelocityGrid d = difference(a, b);
+  if (mask.size() != d.size()) throw std::invalid_argument("splitHalfNoise: mask on a different grid");
+  std::vector<uint8_t> both = mask;
+  int count = 0;
+  for (size_t k = 0; k < both.size(); ++k) count += both[k] = both[k] && d.valid[k];
+  return count > 0 ? 0.5 * spatialRms(d.vx, d.vz, &both) : -1.0;
 }
 
 std::vector<uint8_t> interiorMask(const VelocityGrid& field, const std::vector<double>& particlesPerWindow,

@@ -87,6 +87,11 @@ class FieldAverage {
 // a - b where both are valid.
 VelocityGrid difference(const VelocityGrid& a, const VelocityGrid& b);
 
+// The sampling noise of a time average from the averages of its two halves a and b: half the
+// spatial RMS of a - b over the windows in mask valid in both (the halves differ by twice the
+// noise of the whole); -1 when no window qualifies.
+double splitHalfNoise(const VelocityGrid& a, const VelocityGrid& b, const std::vector<uint8_t>& mask);
+
 // Windows of the bed interior (thesis §3.4.1: PIV fails near the walls and at the expanding top):
 // centre at least `margin` [m] from the side walls x = 0 and x = L_x and from the plate z = 0
 // (z = zPlate in the lab frame), and this window and the one

@@ -85,10 +85,12 @@ int runBed(const fs::path& dir, double time, int cycles, std::string& summary, d
 
 void printV3(const char* name, const std::string& s, double wall) {
   std::printf("%s: %g pairs, %g interior windows: RMS front-layer particle field %.4g m/s, PIV %.4g m/s, "
-              "RMS difference %.4g m/s = %.1f %% (%.1f %% without the PIV validity criterion); against the visible "
+              "RMS difference %.4g m/s = %.1f %% (its split-half sampling noise %.1f %%; %.1f %% without the PIV validity "
+              "criterion); against the visible "
               "particles %.1f %%, visible vs front layer %.1f %%; outliers %.1f %%; PIV %.0f windows/s; run %.1f s\n",
               name, jsonNumber(s, "pairs"), jsonNumber(s, "interior_windows"), jsonNumber(s, "rms_particle_front"),
               jsonNumber(s, "rms_piv"), jsonNumber(s, "rms_difference"), 100 * jsonNumber(s, "rms_difference_relative"),
+              100 * jsonNumber(s, "rms_difference_noise_relative"),
               100 * jsonNumber(s, "rms_difference_relative_without_validity"),
               100 * jsonNumber(s, "rms_difference_visible_relative"), 100 * jsonNumber(s, "rms_visible_minus_front_relative"),
               100 * jsonNumber(s, "outlier_fraction"),
@@ -113,6 +115,10 @@ TEST(PivOutputTest, RunWritesImagesFieldsHistogramsAndAReducedV3) {
   printV3("V3 reduced (10 cycles)", summary, wall);
   EXPECT_GT(jsonNumber(summary, "interior_windows"), 10);
   EXPECT_GT(jsonNumber(summary, "rms_particle_front"), 0);
+  // the halves of 10 pairs differ: a noise figure, positive and below the RMS of the field itself
+  EXPECT_GT(jsonNumber(summary, "rms_difference_noise"), 0);
+  EXPECT_GT(jsonNumber(summary, "rms_particle_front_noise"), 0);
+  EXPECT_LT(jsonNumber(summary, "rms_particle_front_noise"), jsonNumber(summary, "rms_particle_front"));
   // the full V3 target (10 %) is PivLong's; ten cycles leave PIV noise at the bed top
   EXPECT_LT(jsonNumber(summary, "rms_difference_relative"), 0.5);
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 namespace vibrobed::sim {
 namespace {
@@ -102,6 +103,45 @@ TEST(ParticleFieldTest, PivVelocityTurnsImageYIntoUpwardZ) {
   EXPECT_NEAR(v.vx[0], 0.01, 1e-12);
   EXPECT_NEAR(v.vz[0], 0.02, 1e-12);
   EXPECT_NEAR(v.z[0], m.worldZ(v.py[0]), 1e-12);
+}
+
+// The split halves of 200 noisy samples of a fixed field find the noise of their mean, sigma
+// sqrt(2 / 200) per vector for sigma per component; masked-out windows, however noisy, do not count.
+TEST(ParticleFieldTest, SplitHalfNoiseIsTheNoiseOfTheMean) {
+  PivField grid = pivWindowGrid(640, 640, PivOptions{});  // 77 x 77 windows
+  const PixelMapping m{1000, 0, 0.64, 640, 640};
+  std::mt19937 rng(7);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double sigma = 0.01;  // [m/s]
+  FieldAverage halves[2], all;
+  std::vector<uint8_t> mask(grid.size());
+  for (size_t k = 0; k < grid.size(); ++k) mask[k] = k % 7 != 0;
+  for (int s = 0; s < 200; ++s) {
+    VelocityGrid v = pivVelocity(grid, m, 1.0);
+    for (size_t k = 0; k < v.size(); ++k) {
+      const double scale = mask[k] ? sigma : 100 * sigma;
+      v.vx[k] = std::sin(0.1 * double(k)) + scale * gauss(rng);
+      v.vz[k] = 0.5 + scale * gauss(rng);
+      v.valid[k] = 1;
+    }
+    halves[s < 100 ? 0 : 1].add(v);
+    all.add(v);
+  }
+  const double expected = sigma * std::sqrt(2.0 / 200);
+  const double measured = splitHalfNoise(halves[0].mean(), halves[1].mean(), mask);
+  std::printf("split-half noise %.5g m/s, expected %.5g m/s over %zu windows\n", measured, expected, grid.size());
+  EXPECT_NEAR(measured, expected, 0.05 * expected);
+  // the whole mean really scatters by that much about the fixed field
+  const VelocityGrid mean = all.mean();
+  double sum = 0;
+  int count = 0;
+  for (size_t k = 0; k < mean.size(); ++k)
+    if (mask[k]) {
+      sum += std::pow(mean.vx[k] - std::sin(0.1 * double(k)), 2) + std::pow(mean.vz[k] - 0.5, 2);
+      ++count;
+    }
+  EXPECT_NEAR(std::sqrt(sum / count), expected, 0.05 * expected);
+  EXPECT_EQ(splitHalfNoise(halves[0].mean(), halves[1].mean(), std::vector<uint8_t>(grid.size(), 0)), -1.0);
 }
 
 }  // namespace
