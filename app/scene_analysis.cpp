@@ -87,8 +87,8 @@ void FieldAnalysis::capture(const sim::Model& model, const sim::State& state) {
     ahead.time += 1.0;
     for (int i = 0; i < state.nParticles; ++i)
       if (state.invMass[i] > 0) ahead.position[state.id[i]] += state.velocity[i];
-    addBlock(sim::particleField(model, now, ahead, mapping_, grid_, layer));
-    flux_.add(sim::particleField(model, now, ahead, mapping_, grid_, layer, true));
+    addBlock(sim::particleField(model, now, ahead, mapping_, grid_, layer, false, sim::WindowChoice::AtFirst));
+    flux_.add(sim::particleField(model, now, ahead, mapping_, grid_, layer, true, sim::WindowChoice::AtFirst));
     return;
   }
   if (havePrevious_) {

@@ -122,7 +122,7 @@ VelocityGrid visibleField(const ParticleSnapshot& a, const ParticleSnapshot& b, 
 
 VelocityGrid particleField(const Model& model, const ParticleSnapshot& a, const ParticleSnapshot& b,
                            const PixelMapping& mapping, const PivField& grid, ParticleLayer layer,
-                           bool flux) {
+                           bool flux, WindowChoice choice) {
   VelocityGrid g = emptyGrid(grid, mapping);
   const double dt = b.time - a.time;
   if (dt <= 0) throw std::invalid_argument("particleField: snapshots out of order");
@@ -133,15 +133,21 @@ VelocityGrid particleField(const Model& model, const ParticleSnapshot& a, const 
   std::vector<double> volume(g.size(), 0.0);
   const int n = grid.windowSize, step = grid.step;
   const size_t ids = std::min(a.radius.size(), b.radius.size());
-  // each particle counts in every (overlapping) window whose pixel area holds its centre at a
+  // each particle counts in every (overlapping) window whose pixel area holds its centre halfway
+  // between a and b. Taken at a, the windows' sharp edges would select particles by where they sit
+  // in their cage: in a packed bed a particle just inside an edge at a tends to move back out by b,
+  // a bias that averaging does not remove (0.13 mm/s in vx, a fifth of the RMS velocity, in
+  // the V3 bed); halfway, a stationary jiggle gives no mean displacement, as in PIV, whose two
+  // windows sit symmetrically about the same place.
+  const double h = choice == WindowChoice::Halfway ? 0.5 : 0.0;
   for (size_t id = 0; id < ids; ++id) {
     const double r = a.radius[id];
     if (r <= 0 || b.radius[id] <= 0) continue;
-    const Vec3& p = a.position[id];
-    if (layer == ParticleLayer::Front && p.y > 2 * r) continue;
-    const double cx = mapping.pixelX(p.x), cy = mapping.pixelY(p.z + a.zShift);
-    const Vec3 d = b.position[id] - p;
+    const Vec3 d = b.position[id] - a.position[id];
     const double dz = d.z + b.zShift - a.zShift;
+    const Vec3 p = a.position[id] + h * d;
+    if (layer == ParticleLayer::Front && p.y > 2 * r) continue;
+    const double cx = mapping.pixelX(p.x), cy = mapping.pixelY(p.z + a.zShift + h * (b.zShift - a.zShift));
     // window i covers pixel centres originX + i step ... + n - 1, i.e. cx in [c0 - 0.5, c0 + n - 0.5)
     const int iHi = int(std::floor((cx + 0.5 - grid.originX) / step));
     const int jHi = int(std::floor((cy + 0.5 - grid.originY) / step));

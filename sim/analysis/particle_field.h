@@ -58,11 +58,16 @@ struct VelocityGrid {
   size_t size() const { return vx.size(); }
 };
 
+// Where a particle is placed in the windows: halfway between the two snapshots (a motion over Δt),
+// or at the first (b - a is a velocity at a, as for instantaneous samples).
+enum class WindowChoice { Halfway, AtFirst };
+
 // Eqs. 3.4-3.5 between two snapshots: the mean displacement / Δt of the particles whose centre
-// (at a) lies in each window; with flux, ε_s v (ε_s = particle volume / (window area · L_y)).
+// lies in each window (the Front layer chosen at the same place); with flux, ε_s v (ε_s =
+// particle volume / (window area · L_y)).
 VelocityGrid particleField(const Model& model, const ParticleSnapshot& a, const ParticleSnapshot& b,
                            const PixelMapping& mapping, const PivField& grid, ParticleLayer layer,
-                           bool flux = false);
+                           bool flux = false, WindowChoice choice = WindowChoice::Halfway);
 
 // A time-averaged PIV field (displacements in px over dt) in SI units on the same grid.
 VelocityGrid pivVelocity(const PivField& field, const PixelMapping& mapping, double dt);

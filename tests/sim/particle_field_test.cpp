@@ -68,6 +68,63 @@ TEST(ParticleFieldTest, UniformDisplacementFrontLayerAndFlux) {
   EXPECT_NEAR(difference(front, front).vx[3], 0, 1e-15);
 }
 
+// Particles jiggling about the sites of a packed lattice (spacing 5.3 mm against 32 mm windows),
+// with no mean motion: selected halfway between the snapshots the windows find no displacement
+// beyond the sampling noise; selected at the first snapshot (computed here by hand), the sharp
+// window edges pick particles by where they sit about their site and find a false mean flow.
+TEST(ParticleFieldTest, ParticlesJigglingInTheirCagesShowNoMeanFlow) {
+  Bed bed;
+  std::vector<Vec3> sites;
+  for (double x = 1.5e-3; x < 0.1; x += 5.3e-3)
+    for (double z = 1.5e-3; z < 0.1; z += 5.3e-3) sites.push_back({x, 0.001, z});
+  State s;
+  s.nParticles = int(sites.size());
+  for (size_t i = 0; i < sites.size(); ++i) {
+    s.position.push_back(sites[i]);
+    s.radius.push_back(0.001);
+    s.invMass.push_back(1);
+    s.id.push_back(int(i));
+  }
+  const PivField grid = pivWindowGrid(100, 100, PivOptions{});
+  std::mt19937 rng(11);
+  std::normal_distribution<double> jiggle(0.0, 0.5e-3);
+  const int pairs = 10000;
+  FieldAverage mean;
+  std::vector<double> startSum(grid.size(), 0.0), startCount(grid.size(), 0.0);
+  for (int q = 0; q < pairs; ++q) {
+    ParticleSnapshot snap[2];
+    for (int t = 0; t < 2; ++t) {
+      for (size_t i = 0; i < sites.size(); ++i) s.position[i] = sites[i] + Vec3{jiggle(rng), 0, jiggle(rng)};
+      s.time = t;
+      snap[t] = takeSnapshot(s);
+    }
+    mean.add(particleField(bed.model, snap[0], snap[1], bed.mapping, grid, ParticleLayer::Front));
+    for (size_t i = 0; i < sites.size(); ++i) {  // by the position at the first snapshot
+      const double cx = bed.mapping.pixelX(snap[0].position[i].x), cy = bed.mapping.pixelY(snap[0].position[i].z);
+      for (int k = 0; k < int(grid.size()); ++k) {
+        const double x0 = grid.originX + (k % grid.nx) * grid.step - 0.5, y0 = grid.originY + (k / grid.nx) * grid.step - 0.5;
+        if (cx < x0 || cx >= x0 + grid.windowSize || cy < y0 || cy >= y0 + grid.windowSize) continue;
+        startSum[k] += snap[1].position[i].x - snap[0].position[i].x;
+        startCount[k] += 1;
+      }
+    }
+  }
+  const VelocityGrid m = mean.mean();
+  double midpoint = 0, start = 0, particles = 0;
+  for (size_t k = 0; k < m.size(); ++k) {
+    midpoint += m.vx[k] * m.vx[k];
+    start += std::pow(startSum[k] / startCount[k], 2);
+    particles += startCount[k] / pairs;
+  }
+  midpoint = std::sqrt(midpoint / m.size());
+  start = std::sqrt(start / m.size());
+  const double noise = 0.5e-3 * std::sqrt(2.0 / (particles / m.size() * pairs));  // [m/s], Δt = 1 s
+  std::printf("zero-mean jiggle over %d pairs, %.0f particles per window: RMS v_x %.3g m/s halfway, %.3g m/s "
+              "at the first snapshot, sampling noise %.3g m/s\n", pairs, particles / m.size(), midpoint, start, noise);
+  EXPECT_LT(midpoint, 1.3 * noise);
+  EXPECT_GT(start, 3 * noise);  // the bias this test guards against is there without the halfway choice
+}
+
 // ParticleLayer::Visible weights each particle by the pixels where the front camera sees it first:
 // a bead right behind a front bead of the same size is hidden; behind a smaller one its ring shows.
 TEST(ParticleFieldTest, VisibleLayerCountsWhatTheCameraSees) {
