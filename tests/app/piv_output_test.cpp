@@ -132,12 +132,15 @@ TEST(PivOutputTest, RunTooShortForTheCyclesIsAClearError) {
       << slurp(dir / "log.txt");
 }
 
+// 1000 cycles (about 10 min on one thread): over 100 the split-half sampling noise of the
+// difference alone is 17-19 % of the RMS velocity, twice the target, so 100 cycles cannot decide it
+// (docs/validation.md, session 13)
 TEST(PivLong, V3ImageFieldMatchesTheFrontLayerParticleField) {
   const fs::path dir = freshDir("long");
   std::string summary;
   double wall = 0;
-  ASSERT_EQ(runBed(dir, 4.0, 100, summary, wall), 0) << slurp(dir / "log.txt");
-  printV3("V3 (100 cycles)", summary, wall);
+  ASSERT_EQ(runBed(dir, 34.0, 1000, summary, wall), 0) << slurp(dir / "log.txt");
+  printV3("V3 (1000 cycles)", summary, wall);
   EXPECT_LE(jsonNumber(summary, "rms_difference_relative"), 0.10);
 }
 
