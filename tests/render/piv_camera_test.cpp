@@ -83,12 +83,15 @@ TEST(PivCameraTest, PivOfARigidlyShiftedBedMatchesTheParticleField) {
   const sim::PivField piv = sim::computePiv(a, b, o);
   const sim::PivField grid = sim::pivWindowGrid(a.width, a.height, o);
   const sim::VelocityGrid field = sim::particleField(c.model, before, after, m, grid, sim::ParticleLayer::Front);
+  // the windows inside the packed bed of image A: at least 8 front-layer particles there
+  const sim::VelocityGrid bedOfA = sim::particleField(c.model, before, after, m, grid, sim::ParticleLayer::Front,
+                                                      false, sim::WindowChoice::AtFirst);
   const sim::VelocityGrid image = sim::pivVelocity(piv, m, 1.0 / 30);
   double sum = 0, meanX = 0, meanZ = 0;
   int n = 0;
   const double v = 1.0 / (m.pixelsPerMeter / 30);  // [m/s] per px per cycle
   for (size_t k = 0; k < piv.size(); ++k) {
-    if (!field.valid[k] || field.weight[k] < 8) continue;  // inside the packed bed
+    if (!field.valid[k] || bedOfA.weight[k] < 8) continue;
     EXPECT_NEAR(field.vx[k] / v, sx, 1e-6);
     EXPECT_NEAR(field.vz[k] / v, sz, 1e-6);
     sum += std::pow(image.vx[k] / v - sx, 2) + std::pow(image.vz[k] / v - sz, 2);
