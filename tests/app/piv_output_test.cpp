@@ -132,7 +132,7 @@ TEST(PivOutputTest, RunTooShortForTheCyclesIsAClearError) {
       << slurp(dir / "log.txt");
 }
 
-// 1000 cycles (about 10 min on one thread): over 100 the split-half sampling noise of the
+// 1000 cycles (228 s on one thread in session 13): over 100 the split-half sampling noise of the
 // difference alone is 17-19 % of the RMS velocity, twice the target, so 100 cycles cannot decide it
 // (docs/validation.md, session 13)
 TEST(PivLong, V3ImageFieldMatchesTheFrontLayerParticleField) {
