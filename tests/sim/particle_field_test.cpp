@@ -1,5 +1,6 @@
 // Tests sim/analysis/particle_field.cpp: the window grid equals computePiv's, eqs. 3.4-3.5 for a
-// uniform displacement, the front-layer selection, the solids flux, time averaging and profiles.
+// uniform displacement, the front-layer selection, the solids flux, time averaging, the halfway
+// placement (no false flow from jiggling particles), the visible layer and the split-half noise.
 #include "sim/analysis/particle_field.h"
 
 #include <gtest/gtest.h>
