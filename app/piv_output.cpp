@@ -113,8 +113,6 @@ void PivOutput::capture(const sim::Model& model, const sim::State& state) {
     const sim::VelocityGrid fromImages = sim::pivVelocity(field, m, dt);
     const sim::VelocityGrid fromParticles =
         sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Front);
-    pivMean_.add(fromImages);
-    front_.add(fromParticles);
     pivHalf_[half].add(fromImages);
     frontHalf_[half].add(fromParticles);
     depth_.add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Depth));
@@ -134,7 +132,10 @@ void PivOutput::finish(const sim::Model& model) {
     return;
   }
   const sim::PixelMapping& m = imager_->camera().mapping;
-  const sim::VelocityGrid piv = pivMean_.mean(), front = front_.mean(), depth = depth_.mean(), flux = flux_.mean();
+  sim::FieldAverage pivAll = pivHalf_[0], frontAll = frontHalf_[0];  // the whole run: both halves
+  pivAll.merge(pivHalf_[1]);
+  frontAll.merge(frontHalf_[1]);
+  const sim::VelocityGrid piv = pivAll.mean(), front = frontAll.mean(), depth = depth_.mean(), flux = flux_.mean();
   const sim::VelocityGrid visible = visible_.mean();
   const sim::VelocityGrid diff = sim::difference(piv, front);
   sim::writeVelocityGridCsv(dir_ + "/piv_field.csv", piv);
@@ -146,7 +147,7 @@ void PivOutput::finish(const sim::Model& model) {
 
   // the bed interior: windows two diameters from the side walls and the plate, one window below the loose top (thesis §3.4.1: the upper rows of vectors are unreliable)
   const std::vector<uint8_t> bed =
-      sim::interiorMask(diff, front_.meanWeight(), model, 4 * model.species[0].radius + 0.5 * options_.window / m.pixelsPerMeter,
+      sim::interiorMask(diff, frontAll.meanWeight(), model, 4 * model.species[0].radius + 0.5 * options_.window / m.pixelsPerMeter,
                         std::max(1, piv_.windowSize / grid_.step), 0.75,
                         options_.labFrame ? 2 * model.vibration.amplitude : 0.0);
   // ... where PIV works: the median test kept the window in at least 90 % of the pairs

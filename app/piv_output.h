@@ -59,8 +59,8 @@ class PivOutput {
   sim::PivField grid_, lastField_;
   std::vector<sim::PivField> fields_;
   std::vector<double> pairTimes_;      // [s] Δt of each pair
-  sim::FieldAverage pivMean_, front_, depth_, visible_, flux_;
-  sim::FieldAverage pivHalf_[2], frontHalf_[2];  // the first and second half of the pairs
+  sim::FieldAverage pivHalf_[2], frontHalf_[2];  // PIV and front layer: first and second half of the pairs
+  sim::FieldAverage depth_, visible_, flux_;
   double pivSeconds_ = 0, renderSeconds_ = 0, rmsDifference_ = 0;
 };
 
