@@ -368,7 +368,7 @@ double threadSeconds() {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-// best of 3: windows per second of wall time, and (1 thread) per second of this thread's CPU
+// best of 15: windows per second of wall time, and (1 thread) per second of this thread's CPU
 // time, which other processes on a shared machine do not disturb
 void windowsPerSecond(const Pair& pair, int window, int threads, double* wall, double* cpu,
                       PeakFit fit = PeakFit::Gaussian) {
@@ -379,7 +379,9 @@ void windowsPerSecond(const Pair& pair, int window, int threads, double* wall, d
   double bestWall = 1e30, bestCpu = 1e30;
   size_t windows = 0;
   computePiv(pair.a, pair.b, o);  // warm-up, not timed
-  for (int rep = 0; rep < 7; ++rep) {  // best of 7: single runs on this machine vary by up to 1.7x
+  // best of 15: single runs on this machine vary by up to 1.7x, and slow spells of other tenants
+  // last seconds (a fresh-clone run read 19,900 best of 7; the next two read 32,900 and 21,700)
+  for (int rep = 0; rep < 15; ++rep) {
     const double c0 = threadSeconds();
     const auto t0 = std::chrono::steady_clock::now();
     const PivField f = computePiv(pair.a, pair.b, o);
