@@ -110,11 +110,8 @@ void PivOutput::capture(const sim::Model& model, const sim::State& state) {
     const int half = 2 * int(fields_.size()) < int(times_.size()) - 1 ? 0 : 1;
     fields_.push_back(field);
     pairTimes_.push_back(dt);
-    const sim::VelocityGrid fromImages = sim::pivVelocity(field, m, dt);
-    const sim::VelocityGrid fromParticles =
-        sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Front);
-    pivHalf_[half].add(fromImages);
-    frontHalf_[half].add(fromParticles);
+    pivHalf_[half].add(sim::pivVelocity(field, m, dt));
+    frontHalf_[half].add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Front));
     depth_.add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Depth));
     visible_.add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Visible));
     flux_.add(sim::particleField(model, previous_, snapshot, m, grid_, sim::ParticleLayer::Depth, true));
