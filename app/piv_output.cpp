@@ -45,8 +45,8 @@ void addPivRunOptions(CLI::App& c, PivRunOptions& o) {
   c.add_option("--piv-passes", o.passes, "correlation passes")->check(CLI::Range(1, 8))->capture_default_str();
   c.add_option("--piv-shift", o.shift, "window placement in passes > 1")
       ->check(CLI::IsMember({"integer", "subpixel", "deform"}))->capture_default_str();
-  c.add_option("--piv-peak", o.peak, "sub-pixel peak: gaussian (3-point fit) or centroid (self-centred)")
-      ->check(CLI::IsMember({"gaussian", "centroid"}))->capture_default_str();
+  c.add_option("--piv-peak", o.peak, "sub-pixel peak: gaussian (3-point fits), gaussian2d (9-point 2-D fit) or centroid (self-centred)")
+      ->check(CLI::IsMember({"gaussian", "gaussian2d", "centroid"}))->capture_default_str();
   c.add_option("--piv-centroid-radius", o.centroidRadius, "half-width of the centroid square [px]")
       ->capture_default_str();
   c.add_option("--piv-px-per-d", o.camera.pixelsPerDiameter, "image pixels per particle diameter")
@@ -69,6 +69,7 @@ PivOutput::PivOutput(const PivRunOptions& options, const sim::Model& model, doub
   if (options_.shift == "subpixel") piv_.windowShift = sim::WindowShift::SubPixel;
   if (options_.shift == "deform") piv_.windowShift = sim::WindowShift::Deform;
   if (options_.peak == "centroid") piv_.peakFit = sim::PeakFit::Centroid;
+  if (options_.peak == "gaussian2d") piv_.peakFit = sim::PeakFit::Gaussian2D;
   piv_.centroidRadius = options_.centroidRadius;
   options_.camera.labFrame = options_.labFrame;
   const double period = 1 / v.frequency, phase = options_.phaseDegrees / 360;

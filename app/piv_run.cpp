@@ -66,7 +66,8 @@ int runPiv(const PivArgs& args) {
   else if (args.shift == "deform") o.windowShift = sim::WindowShift::Deform;
   else throw std::invalid_argument("piv: --shift must be integer, subpixel or deform");
   if (args.peak == "centroid") o.peakFit = sim::PeakFit::Centroid;
-  else if (args.peak != "gaussian") throw std::invalid_argument("piv: --peak must be gaussian or centroid");
+  else if (args.peak == "gaussian2d") o.peakFit = sim::PeakFit::Gaussian2D;
+  else if (args.peak != "gaussian") throw std::invalid_argument("piv: --peak must be gaussian, gaussian2d or centroid");
   const sim::GreyImage a = render::readGreyImage(args.imageA);
   const sim::GreyImage b = render::readGreyImage(args.imageB);
   sim::checkPivInput(a, b, o);
@@ -118,7 +119,7 @@ void registerPivCommand(CLI::App& root, int& exitCode) {
       ->capture_default_str();
   cmd->add_option("--shift", args->shift, "window placement in passes > 1: integer, subpixel, deform")
       ->capture_default_str();
-  cmd->add_option("--peak", args->peak, "sub-pixel peak: gaussian (3-point fit) or centroid (self-centred)")
+  cmd->add_option("--peak", args->peak, "sub-pixel peak: gaussian (3-point fits), gaussian2d (9-point 2-D fit) or centroid (self-centred)")
       ->capture_default_str();
   cmd->add_option("--centroid-radius", args->options.centroidRadius, "half-width of the centroid square [px]")
       ->capture_default_str();

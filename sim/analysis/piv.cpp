@@ -198,6 +198,28 @@ double subpixelOffset(float minus, float centre, float plus) {
   return 0;
 }
 
+// Least-squares fit of ln R = c0 + c1 x + c2 y + c3 x^2 + c4 x y + c5 y^2 to the 3 x 3 values around
+// the integer peak (x, y in -1, 0, 1); its maximum, if the quadratic has one within 1 px, in *fx, *fy.
+// The normal equations of the 3 x 3 grid decouple into the closed forms below.
+bool gaussian2dOffset(const float* plane, int w, int best, double* fx, double* fy) {
+  double s = 0, sx = 0, sy = 0, sxy = 0, sxx = 0, syy = 0;
+  for (int j = -1; j <= 1; ++j)
+    for (int i = -1; i <= 1; ++i) {
+      const float v = plane[best + j * w + i];
+      if (!(v > 0)) return false;
+      const double l = std::log(v);
+      s += l, sx += i * l, sy += j * l, sxy += i * j * l, sxx += i * i * l, syy += j * j * l;
+    }
+  const double c1 = sx / 6, c2 = sy / 6, c4 = sxy / 4, c3 = sxx / 2 - s / 3, c5 = syy / 2 - s / 3;
+  const double det = 4 * c3 * c5 - c4 * c4;  // of the Hessian [2c3 c4; c4 2c5]
+  if (!(c3 < 0) || !(det > 0)) return false;
+  const double x = (c4 * c2 - 2 * c5 * c1) / det, y = (c4 * c1 - 2 * c3 * c2) / det;
+  if (!(std::abs(x) <= 1) || !(std::abs(y) <= 1)) return false;
+  *fx = x;
+  *fy = y;
+  return true;
+}
+
 // Length of [k - 0.5, k + 0.5] inside [lo, hi] and the centre of that part.
 double cellOverlap(int k, double lo, double hi, double* centre) {
   const double a = std::max(k - 0.5, lo), b = std::min(k + 0.5, hi);
@@ -244,7 +266,7 @@ void centroidPeak(const float* plane, int r, int px, int py, double h, double* p
   *peakY = cy - r;
 }
 
-// Peak, sub-pixel position (3-point fit, or the centroid started from it) and peak ratio on a
+// Peak, sub-pixel position (3-point fit, the 2-D fit, or the centroid started from the 3-point fit) and peak ratio on a
 // (2r+1)^2 plane.
 WindowResult findPeak(const float* plane, int r, PeakFit fit, double centroidRadius, double* peakX,
                       double* peakY) {
@@ -258,6 +280,8 @@ WindowResult findPeak(const float* plane, int r, PeakFit fit, double centroidRad
   double fx = 0, fy = 0;
   if (px > 0 && px < w - 1) fx = subpixelOffset(plane[best - 1], plane[best], plane[best + 1]);
   if (py > 0 && py < w - 1) fy = subpixelOffset(plane[best - w], plane[best], plane[best + w]);
+  if (fit == PeakFit::Gaussian2D && px > 0 && px < w - 1 && py > 0 && py < w - 1)
+    gaussian2dOffset(plane, w, best, &fx, &fy);  // keeps the 3-point values if it has no maximum
   *peakX = px - r + fx;
   *peakY = py - r + fy;
   if (fit == PeakFit::Centroid) centroidPeak(plane, r, px, py, centroidRadius, peakX, peakY);

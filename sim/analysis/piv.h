@@ -20,7 +20,11 @@ enum class WindowShift { Integer, SubPixel, Deform };
 // centred on its own centroid. The fit finds the maximum of the plane; for the cone-shaped peaks of
 // hard-edged particle images with a spread of displacements in the window that is their median,
 // while the self-centred centroid is their (image-weighted) mean, which eqs. 3.4-3.5 average.
-enum class PeakFit { Gaussian, Centroid };
+// Gaussian2D fits a 2-D Gaussian to the 3 x 3 neighbourhood by least squares on ln R (Nobach &
+// Honkanen 2005): the separable 3-point fits read along the row and column through the integer
+// peak, so a peak whose axes are tilted (lit spheres, a sheared packing) couples the shift in one
+// direction into the estimate of the other; the 2-D fit has a cross term and does not.
+enum class PeakFit { Gaussian, Gaussian2D, Centroid };
 
 struct PivOptions {
   int windowSize = 32;             // N [px], interrogation window N x N, power of two in [16, 128]

@@ -106,6 +106,44 @@ TEST(PivCameraTest, PivOfARigidlyShiftedBedMatchesTheParticleField) {
 }
 
 
+// The spheres are lit from the upper left (render/particle_pass.cpp), so the correlation peak of a
+// rendered bed is tilted along that diagonal, and the 3-point fits along the row and column through
+// the integer peak read a vertical shift partly as a horizontal one (and the reverse): on the V3 bed
+// a convection of 0.07 px per cycle upwards shows as a false v_x. The 2-D fit (PeakFit::Gaussian2D)
+// has the cross term of the peak.
+TEST(PivCameraTest, TwoDimensionalFitRemovesTheCrossTalkOfLitSpheres) {
+  const double shifts[2][2] = {{0.0, 0.2}, {0.2, 0.0}};  // [px] (x, z)
+  for (const double* shift : shifts) {
+    sim::Compiled c = test::compileInline(kBed);
+    PivImager imager(c.model, {8, false, 0.25f});
+    const sim::PixelMapping& m = imager.camera().mapping;
+    const sim::GreyImage a = imager.render(c.model, c.state);
+    const sim::ParticleSnapshot before = sim::takeSnapshot(c.state);
+    for (int i = 0; i < c.state.nParticles; ++i)
+      c.state.position[i] += sim::Vec3{shift[0] / m.pixelsPerMeter, 0, shift[1] / m.pixelsPerMeter};
+    c.state.time += 1.0 / 30;
+    const sim::GreyImage b = imager.render(c.model, c.state);
+    double cross[2] = {0, 0};
+    for (int fit = 0; fit < 2; ++fit) {
+      sim::PivOptions o;
+      o.peakFit = fit ? sim::PeakFit::Gaussian2D : sim::PeakFit::Gaussian;
+      const sim::PivField piv = sim::computePiv(a, b, o);
+      const sim::VelocityGrid field = sim::particleField(c.model, before, sim::takeSnapshot(c.state), m,
+                                                         sim::pivWindowGrid(a.width, a.height, o), sim::ParticleLayer::Front);
+      int n = 0;
+      for (size_t k = 0; k < piv.size(); ++k) {
+        if (!field.valid[k] || field.weight[k] < 8) continue;  // inside the packed bed
+        cross[fit] += shift[0] == 0 ? piv.dx[k] : -piv.dy[k], ++n;  // the component that did not move (z up)
+      }
+      ASSERT_GT(n, 20);
+      cross[fit] /= n;
+    }
+    std::printf("rendered beads shifted (%.2f, %.2f) px: the other component reads %+.4f px (3-point fits), %+.4f px (2-D fit)\n",
+                shift[0], shift[1], cross[0], cross[1]);
+    EXPECT_LT(std::abs(cross[1]), 0.005);
+  }
+}
+
 // The correlation peak of rendered sphere images is cone-like, not Gaussian, so the 3-point fit
 // pulls small sub-pixel shifts towards zero: with integer window shifts PIV reads ~13 % short at
 // 0.05-0.2 px (the convection per cycle of a V3 bed). Iterated window deformation drives the

@@ -162,27 +162,95 @@ TEST(Piv, V1OverlapCorrectionRemovesBias) {
 }
 
 TEST(Piv, PeakLockingBelowTwoHundredthsOfAPixel) {
-  const PivOptions o = options(32, 16, 2);
-  double worst = 0, sinAmp = 0;
-  const int steps = 10;
-  for (int t = 0; t < steps; ++t) {
-    const double frac = double(t) / steps;
-    const Displacement u = uniform(2 + frac, 3 + frac);
-    ErrorStats s;
-    double sq = 0;
-    for (int p = 0; p < 2; ++p) {
-      const Pair pair = makePair(Seeding::Small, 256, 256, u, 500 + 7 * t + p);
-      accumulate(computePiv(pair.a, pair.b, o), u, s, sq);
+  for (PeakFit fit : {PeakFit::Gaussian, PeakFit::Gaussian2D}) {
+    PivOptions o = options(32, 16, 2);
+    o.peakFit = fit;
+    const char* name = fit == PeakFit::Gaussian ? "3-point fits" : "2-D fit";
+    double worst = 0, sinAmp = 0;
+    const int steps = 10;
+    for (int t = 0; t < steps; ++t) {
+      const double frac = double(t) / steps;
+      const Displacement u = uniform(2 + frac, 3 + frac);
+      ErrorStats s;
+      double sq = 0;
+      for (int p = 0; p < 2; ++p) {
+        const Pair pair = makePair(Seeding::Small, 256, 256, u, 500 + 7 * t + p);
+        accumulate(computePiv(pair.a, pair.b, o), u, s, sq);
+      }
+      finish(s, sq);
+      const double bias = 0.5 * (s.biasX + s.biasY);
+      worst = std::max(worst, std::abs(bias));
+      sinAmp += 2.0 / steps * bias * std::sin(2 * M_PI * frac);
+      std::printf("[peak locking, %s] fractional shift %.2f: mean error %+.4f px\n", name, frac, bias);
     }
-    finish(s, sq);
-    const double bias = 0.5 * (s.biasX + s.biasY);
-    worst = std::max(worst, std::abs(bias));
-    sinAmp += 2.0 / steps * bias * std::sin(2 * M_PI * frac);
-    std::printf("[peak locking] fractional shift %.2f: mean error %+.4f px\n", frac, bias);
+    std::printf("[peak locking, %s] max |mean error| %.4f px, sin(2 pi f) amplitude %+.4f px\n", name, worst, sinAmp);
+    EXPECT_LE(worst, 0.02) << name;
   }
-  std::printf("[peak locking] max |mean error| %.4f px, sin(2 pi f) amplitude %+.4f px\n", worst,
-              sinAmp);
-  EXPECT_LE(worst, 0.02);
+}
+
+// Elliptical particle images (sigma 2 px by 1 px, major axis at 45 degrees, 256 x 256, about 16
+// particles per 32 px window) moved by (0, dy): the correlation peak is a Gaussian with tilted
+// axes, ln R = -(a x^2 + 2 b x y + c y^2) about the shift with b / a = -0.6, so the 3-point fit
+// along the row through the integer peak reads x = b / a * dy instead of 0. The 2-D fit
+// (PeakFit::Gaussian2D) has the cross term and reads both components.
+TEST(Piv, TiltedParticleImagesNeedTheTwoDimensionalFit) {
+  const double c45 = std::sqrt(0.5);
+  auto render = [&](const std::vector<double>& px, const std::vector<double>& py, double dy) {
+    std::vector<double> sum(256 * 256, 0.0);
+    for (size_t p = 0; p < px.size(); ++p) {
+      const double cx = px[p], cy = py[p] + dy;
+      for (int y = std::max(0, int(cy) - 7); y <= std::min(255, int(cy) + 7); ++y)
+        for (int x = std::max(0, int(cx) - 7); x <= std::min(255, int(cx) + 7); ++x) {
+          const double u = c45 * (x - cx + y - cy), v = c45 * (y - cy - x + cx);  // along, across the axis
+          sum[y * 256 + x] += 180 * std::exp(-0.5 * (u * u / 4 + v * v / 1));
+        }
+    }
+    GreyImage g(256, 256);
+    for (size_t k = 0; k < sum.size(); ++k) g.pixels[k] = uint8_t(std::min(255.0, std::lround(sum[k]) * 1.0));
+    return g;
+  };
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> at(-4, 260);
+  double meanX[2] = {0, 0}, meanY[2] = {0, 0}, rmsX[2] = {0, 0};
+  int n = 0;
+  const double dy = 0.3;
+  for (int pair = 0; pair < 4; ++pair) {
+    std::vector<double> px(1100), py(1100);
+    for (size_t p = 0; p < px.size(); ++p) px[p] = at(rng), py[p] = at(rng);
+    const GreyImage a = render(px, py, -dy / 2), b = render(px, py, dy / 2);
+    for (int fit = 0; fit < 2; ++fit) {
+      PivOptions o = options(32, 16, 2);
+      o.peakFit = fit ? PeakFit::Gaussian2D : PeakFit::Gaussian;
+      const PivField f = computePiv(a, b, o);
+      for (size_t k = 0; k < f.size(); ++k) {
+        meanX[fit] += f.dx[k], meanY[fit] += f.dy[k] - dy, rmsX[fit] += f.dx[k] * f.dx[k];
+        if (fit == 0) ++n;
+      }
+    }
+  }
+  for (int fit = 0; fit < 2; ++fit) {
+    meanX[fit] /= n, meanY[fit] /= n, rmsX[fit] = std::sqrt(rmsX[fit] / n);
+    std::printf("[tilted particles] shift (0, %.2f) px, %s: x reads %+.4f px (RMS %.4f), y error %+.4f px, %d windows\n",
+                dy, fit ? "2-D fit" : "3-point fits", meanX[fit], rmsX[fit], meanY[fit], n);
+  }
+  EXPECT_LT(std::abs(meanX[1]), 0.01);  // b / a * dy = -0.18 px for the separable fits
+  EXPECT_LT(rmsX[1], 0.05);             // the random error of ~16 particles per window (0.032 measured)
+  EXPECT_LT(std::abs(meanY[1]), 0.01);
+}
+
+// V1 with the 2-D fit: on round particle images it meets every target the 3-point fit meets, with
+// the same window placement.
+TEST(Piv, V1TwoDimensionalFitMeetsTheTargets) {
+  for (const V1Case& c : kV1Cases) {
+    PivOptions o = options(c.window, c.window / 2, 2, c.method);
+    o.peakFit = PeakFit::Gaussian2D;
+    const ErrorStats s = uniformShiftErrors(c.seeding, o, c.pairs, c.window == 32 ? 256 : 384);
+    std::printf("[V1 2-D fit] %-6s N=%3d %-8s: rms %.4f px (target %.3f), bias (%+.4f, %+.4f), outliers %d/%d, %d pairs\n",
+                seedingName(c.seeding), c.window, shiftName(c.method), s.rms, c.target, s.biasX, s.biasY, s.outliers,
+                s.vectors, c.pairs);
+    EXPECT_LE(s.rms, c.target) << seedingName(c.seeding) << " N=" << c.window;
+    EXPECT_LE(s.outlierFraction(), 0.01) << seedingName(c.seeding) << " N=" << c.window;
+  }
 }
 
 // A window whose particles move by two amounts (30 % stay, 70 % move 1 px, mixed at random, as
