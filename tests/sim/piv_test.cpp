@@ -478,6 +478,11 @@ TEST(Piv, SpeedWindowsPerSecond) {
                 "Gaussian fit's)\n", window, window, cpuC, cpuC / cpu1);
     // the option costs at most ~40 % more per window (measured 0.94-1.34 of the Gaussian rate side by side)
     EXPECT_GE(cpuC, 0.7 * cpu1) << window;
+    double wall2d, cpu2d;
+    windowsPerSecond(pair, window, 1, &wall2d, &cpu2d, PeakFit::Gaussian2D);
+    std::printf("[speed] %dx%d single pass, 2-D fit: %.0f windows/s per CPU-second on 1 thread (%.2f of the "
+                "3-point fits')\n", window, window, cpu2d, cpu2d / cpu1);
+    EXPECT_GE(cpu2d, 0.7 * cpu1) << window;  // nine logarithms per window against the FFTs
   }
   omp_set_num_threads(omp_get_num_procs());
 }
