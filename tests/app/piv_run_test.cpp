@@ -121,6 +121,35 @@ TEST_F(PivRunTest, BadInputGivesClearErrors) {
                std::invalid_argument);
 }
 
+// every --peak reads the shift (2.4, -1.3) px of the pair; an unknown one is a clear error
+TEST_F(PivRunTest, EveryPeakOptionReadsTheShift) {
+  for (const char* peak : {"gaussian", "gaussian2d", "centroid"}) {
+    const std::string out = path(peak);
+    ASSERT_EQ(runCommand({path("a.png"), path("b.png"), "--peak", peak, "--out", out}), 0) << peak;
+    std::ifstream csv(out + "/vectors.csv");
+    std::string line;
+    std::getline(csv, line);
+    double sx = 0, sy = 0;
+    int n = 0;
+    while (std::getline(csv, line)) {
+      double x, y, dx, dy, snr;
+      int valid;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%d,%lf", &x, &y, &dx, &dy, &valid, &snr), 6);
+      if (valid) sx += dx, sy += dy, ++n;
+    }
+    ASSERT_GT(n, 20) << peak;
+    std::printf("--peak %s: mean (%.4f, %.4f) px over %d vectors, true (2.4, -1.3)\n", peak, sx / n, sy / n, n);
+    EXPECT_NEAR(sx / n, 2.4, 0.03) << peak;
+    EXPECT_NEAR(sy / n, -1.3, 0.03) << peak;
+  }
+  try {
+    runCommand({path("a.png"), path("b.png"), "--peak", "parabola", "--out", path("bad")});
+    FAIL() << "unknown peak accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("gaussian2d"), std::string::npos) << e.what();
+  }
+}
+
 // the built binary: exit codes and the error text on stderr
 TEST_F(PivRunTest, BinaryExitCodes) {
   if (!fs::exists(VIBROBED_BINARY)) GTEST_FAIL() << "vibrobed binary not built";
