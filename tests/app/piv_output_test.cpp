@@ -132,16 +132,19 @@ TEST(PivOutputTest, RunTooShortForTheCyclesIsAClearError) {
       << slurp(dir / "log.txt");
 }
 
-// 1000 cycles (228 s on one thread in session 13): over 100 the split-half sampling noise of the
-// difference alone is 17-19 % of the RMS velocity, twice the target, so 100 cycles cannot decide it
-// (docs/validation.md, session 13)
+// 3000 cycles (about 10 min on one thread). Each cycle of this bed rearranges the packing by
+// 0.7-0.9 px per window against 0.07 px of mean flow, so the split-half sampling noise of the
+// difference is 17-19 % of the RMS velocity at 100 cycles and 11-14 % at 1000, above the target
+// either way; at 3000 it is 7.5 % (docs/validation.md, sessions 13-14)
 TEST(PivLong, V3ImageFieldMatchesTheFrontLayerParticleField) {
   const fs::path dir = freshDir("long");
   std::string summary;
   double wall = 0;
-  ASSERT_EQ(runBed(dir, 34.0, 1000, summary, wall), 0) << slurp(dir / "log.txt");
-  printV3("V3 (1000 cycles)", summary, wall);
+  ASSERT_EQ(runBed(dir, 101.0, 3000, summary, wall), 0) << slurp(dir / "log.txt");
+  printV3("V3 (3000 cycles)", summary, wall);
   EXPECT_LE(jsonNumber(summary, "rms_difference_relative"), 0.10);
+  // a difference at its noise is not resolved: the noise must be below the target too
+  EXPECT_LT(jsonNumber(summary, "rms_difference_noise_relative"), 0.10);
 }
 
 }  // namespace

@@ -487,5 +487,37 @@ TEST(Piv, SpeedWindowsPerSecond) {
   omp_set_num_threads(omp_get_num_procs());
 }
 
+// The reference case: a 1280 x 1024 pair, 32 px windows at 75 % overlap (~20,000 windows),
+// two passes and the median test, on 2 threads: "about a second" (best of 3 wall times).
+TEST(Piv, CameraSizedPairTakesAboutASecondOnTwoThreads) {
+  const Pair pair = makePair(Seeding::Small, 1280, 1024, uniform(3.2, 1.4), 12);
+  PivOptions o = options(32, 8, 2);
+  omp_set_num_threads(std::min(2, omp_get_num_procs()));
+  double best = 1e30, bestCpu = 1e30;
+  size_t windows = 0;
+  auto processSeconds = [] {
+    timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+  };
+  for (int rep = 0; rep < 3; ++rep) {
+    const double c0 = processSeconds();
+    const auto t0 = std::chrono::steady_clock::now();
+    const PivField f = computePiv(pair.a, pair.b, o);
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    bestCpu = std::min(bestCpu, processSeconds() - c0);
+    windows = f.size();
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  // the CPU seconds of both threads, halved: the wall time on two cores of its own (other processes
+  // on a shared machine stretch the wall time, not this)
+  const double ownCores = bestCpu / 2;
+  std::printf("[speed] 1280x1024, 32 px windows at 75 %% overlap, 2 passes + median test, %d threads: %zu windows in %.3f s "
+              "wall, %.3f CPU-s (%.3f s on two cores of its own)\n", std::min(2, omp_get_num_procs()), windows, best, bestCpu,
+              ownCores);
+  EXPECT_GT(windows, 19000u);
+  EXPECT_LT(ownCores, 1.5);  // "about a second"
+}
+
 }  // namespace
 }  // namespace vibrobed::sim
