@@ -430,10 +430,26 @@ TEST(Piv, DeterministicAcrossThreadCounts) {
   EXPECT_EQ(one.valid, two.valid);
 }
 
-double threadSeconds() {
+double cpuSeconds(clockid_t clock) {
   timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  clock_gettime(clock, &t);
   return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+// best of reps runs of computePiv: the shortest wall time and the shortest CPU time on `clock`
+// (this thread's, or the whole process's); returns the number of windows
+size_t bestPivTimes(const Pair& pair, const PivOptions& o, int reps, clockid_t clock, double* wall, double* cpu) {
+  *wall = *cpu = 1e30;
+  size_t windows = 0;
+  for (int rep = 0; rep < reps; ++rep) {
+    const double c0 = cpuSeconds(clock);
+    const auto t0 = std::chrono::steady_clock::now();
+    const PivField f = computePiv(pair.a, pair.b, o);
+    *wall = std::min(*wall, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    *cpu = std::min(*cpu, cpuSeconds(clock) - c0);
+    windows = f.size();
+  }
+  return windows;
 }
 
 // best of 15: windows per second of wall time, and (1 thread) per second of this thread's CPU
@@ -444,19 +460,11 @@ void windowsPerSecond(const Pair& pair, int window, int threads, double* wall, d
   o.peakFit = fit;
   o.medianThreshold = 0;
   omp_set_num_threads(threads);
-  double bestWall = 1e30, bestCpu = 1e30;
-  size_t windows = 0;
   computePiv(pair.a, pair.b, o);  // warm-up, not timed
   // best of 15: single runs on this machine vary by up to 1.7x, and slow spells of other tenants
   // last seconds (a fresh-clone run read 19,900 best of 7; the next two read 32,900 and 21,700)
-  for (int rep = 0; rep < 15; ++rep) {
-    const double c0 = threadSeconds();
-    const auto t0 = std::chrono::steady_clock::now();
-    const PivField f = computePiv(pair.a, pair.b, o);
-    bestWall = std::min(bestWall, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    bestCpu = std::min(bestCpu, threadSeconds() - c0);
-    windows = f.size();
-  }
+  double bestWall, bestCpu;
+  const size_t windows = bestPivTimes(pair, o, 15, CLOCK_THREAD_CPUTIME_ID, &bestWall, &bestCpu);
   *wall = windows / bestWall;
   *cpu = windows / bestCpu;
 }
@@ -493,21 +501,8 @@ TEST(Piv, CameraSizedPairTakesAboutASecondOnTwoThreads) {
   const Pair pair = makePair(Seeding::Small, 1280, 1024, uniform(3.2, 1.4), 12);
   PivOptions o = options(32, 8, 2);
   omp_set_num_threads(std::min(2, omp_get_num_procs()));
-  double best = 1e30, bestCpu = 1e30;
-  size_t windows = 0;
-  auto processSeconds = [] {
-    timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-  };
-  for (int rep = 0; rep < 3; ++rep) {
-    const double c0 = processSeconds();
-    const auto t0 = std::chrono::steady_clock::now();
-    const PivField f = computePiv(pair.a, pair.b, o);
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    bestCpu = std::min(bestCpu, processSeconds() - c0);
-    windows = f.size();
-  }
+  double best, bestCpu;
+  const size_t windows = bestPivTimes(pair, o, 3, CLOCK_PROCESS_CPUTIME_ID, &best, &bestCpu);
   omp_set_num_threads(omp_get_num_procs());
   // the CPU seconds of both threads, halved: the wall time on two cores of its own (other processes
   // on a shared machine stretch the wall time, not this)
