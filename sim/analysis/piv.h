@@ -22,7 +22,7 @@ enum class WindowShift { Integer, SubPixel, Deform };
 // while the self-centred centroid is their (image-weighted) mean, which eqs. 3.4-3.5 average.
 // Gaussian2D fits a 2-D Gaussian to the 3 x 3 neighbourhood by least squares on ln R (Nobach &
 // Honkanen 2005): the separable 3-point fits read along the row and column through the integer
-// peak, so a peak whose axes are tilted (lit spheres, a sheared packing) couples the shift in one
+// peak, so a peak whose axes are tilted (the lit spheres of render/) couples the shift in one
 // direction into the estimate of the other; the 2-D fit has a cross term and does not.
 enum class PeakFit { Gaussian, Gaussian2D, Centroid };
 
