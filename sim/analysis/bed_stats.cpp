@@ -2,6 +2,7 @@
 #include "sim/analysis/bed_stats.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "sim/particle_frame.h"
 
@@ -21,6 +22,72 @@ int lightestSpecies(const Model& m) {
     if (!m.isIntruder(s) && m.species[s].density < m.species[best].density) best = s;
   return best;
 }
+
+namespace {
+
+// BedStats::granularTemperature and temperatureRatioLocal: two passes over the bed particles, the
+// first for the cells' mass-averaged velocity, the second for the fluctuations about it.
+void granularTemperatures(const Model& model, const State& state, BedStats& b) {
+  b.granularTemperature.assign(model.nSpecies, 0.0);
+  b.temperatureRatioLocal = 0;
+  double xMin = 1e300, xMax = -1e300, zMin = 1e300, zMax = -1e300, diameterSum = 0;
+  int n = 0;
+  auto inBed = [&](int i) { return state.invMass[i] != 0 && !model.isIntruder(state.species[i]); };
+  for (int i = 0; i < state.nParticles; ++i) {
+    if (!inBed(i)) continue;
+    xMin = std::min(xMin, state.position[i].x), xMax = std::max(xMax, state.position[i].x);
+    zMin = std::min(zMin, state.position[i].z), zMax = std::max(zMax, state.position[i].z);
+    diameterSum += 2 * state.radius[i];
+    ++n;
+  }
+  if (n < 2) return;
+  const double cell = temperatureCellDiameters * diameterSum / n;
+  const int nx = int((xMax - xMin) / cell) + 1, nz = int((zMax - zMin) / cell) + 1;
+  const size_t nCells = size_t(nx) * nz, ns = size_t(model.nSpecies);
+  std::vector<double> mass(nCells, 0.0);
+  std::vector<Vec3> momentum(nCells, Vec3{0, 0, 0});
+  std::vector<int> members(nCells, 0);
+  auto cellOf = [&](int i) {
+    const int cx = std::min(nx - 1, int((state.position[i].x - xMin) / cell));
+    const int cz = std::min(nz - 1, int((state.position[i].z - zMin) / cell));
+    return size_t(cz) * nx + cx;
+  };
+  for (int i = 0; i < state.nParticles; ++i) {
+    if (!inBed(i)) continue;
+    const size_t c = cellOf(i);
+    const double m = 1.0 / state.invMass[i];
+    mass[c] += m;
+    momentum[c] = momentum[c] + m * state.velocity[i];
+    ++members[c];
+  }
+  std::vector<double> sum(nCells * ns, 0.0);  // sum of |v - u|^2 per cell and species
+  std::vector<int> counted(nCells * ns, 0);
+  for (int i = 0; i < state.nParticles; ++i) {
+    if (!inBed(i)) continue;
+    const size_t c = cellOf(i);
+    if (members[c] < 2) continue;
+    sum[c * ns + state.species[i]] += norm2(state.velocity[i] - (1.0 / mass[c]) * momentum[c]);
+    ++counted[c * ns + state.species[i]];
+  }
+  for (size_t s = 0; s < ns; ++s) {
+    double total = 0;
+    int count = 0;
+    for (size_t c = 0; c < nCells; ++c) total += sum[c * ns + s], count += counted[c * ns + s];
+    b.granularTemperature[s] = count ? total / (3.0 * count) : 0.0;
+  }
+  const size_t d = size_t(densestSpecies(model)), l = size_t(lightestSpecies(model));
+  if (d == l) return;
+  double top = 0, bottom = 0;
+  for (size_t c = 0; c < nCells; ++c) {
+    const int nd = counted[c * ns + d], nl = counted[c * ns + l];
+    if (nd == 0 || nl == 0) continue;
+    top += members[c] * sum[c * ns + d] / nd;
+    bottom += members[c] * sum[c * ns + l] / nl;
+  }
+  if (bottom > 0) b.temperatureRatioLocal = top / bottom;
+}
+
+}  // namespace
 
 BedStats computeBedStats(const Model& model, const State& state) {
   BedStats b;
@@ -55,6 +122,7 @@ BedStats computeBedStats(const Model& model, const State& state) {
     b.bedHeight = sum / top;
     b.bedBottom = std::max(0.0, lowest);
   }
+  granularTemperatures(model, state, b);
   return b;
 }
 

@@ -63,7 +63,8 @@ TEST(HeadlessRun, WritesStatsAndSummary) {
   const std::string csv = readFile(out / "stats.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "t,box_z,kinetic_energy,rotational_energy,max_overlap_ratio,mean_height_bronze,mean_height_glass,h_rel,"
-            "bed_height,bed_gap,neighbor_rebuilds");
+            "bed_height,bed_gap,neighbor_rebuilds,granular_temperature_bronze,granular_temperature_glass,"
+            "granular_temperature_ratio");
   int rows = 0;
   for (char c : csv) rows += c == '\n';
   EXPECT_EQ(rows - 1, 6);  // t = 0, 0.002, ..., 0.01
