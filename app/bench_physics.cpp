@@ -107,7 +107,7 @@ void benchStiffness(const BenchOptions& o) {
     while (c.state.time < T - 1e-12) {
       sim::step(c.model, c.state, w);
       if (c.state.time < 0) continue;
-      sum += sim::computeBedStats(c.model, c.state).hRel, ++samples;
+      sum += sim::computeBedStats(c.model, c.state, false).hRel, ++samples;
       if (c.state.time >= end - 1e-12) {
         h.push_back(1e3 * sum / samples);
         if (curves.empty()) times.push_back(end - 0.5 * window);

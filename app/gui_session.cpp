@@ -167,7 +167,7 @@ void GuiSession::advance() {
 }
 
 void GuiSession::sample() {
-  const sim::BedStats b = sim::computeBedStats(model, state);
+  const sim::BedStats b = sim::computeBedStats(model, state, false);
   hRel.push(float(b.hRel * 1e3));
   bedHeight.push(float(b.bedHeight * 1e3));
   gap.push(float(b.bedBottom * 1e3));

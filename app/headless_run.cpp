@@ -237,8 +237,7 @@ int runHeadless(const RunOptions& opt) {
     summary.add("gas_and_coupling_fraction", p.total > 0 ? (p.gas + p.voidFraction + p.drag) / p.total : 0.0);
   }
   summary.add("stats_rows", stats.rows());
-  const sim::BedStats b = sim::computeBedStats(model, state);
-  summary.add("final_h_rel", b.hRel);
+  summary.add("final_h_rel", sim::computeBedStats(model, state, false).hRel);
   if (status != "unstable") {  // an interrupted run writes its analyses so far (a resumed one replaces them)
     analysis.write(model, state, out, summary);  // profile.csv, cycle.csv
     field.write(model, out, summary);            // velocity_field.csv, histograms

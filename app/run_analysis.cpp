@@ -34,7 +34,7 @@ void RunAnalysis::afterStep(const sim::Model& model, const sim::State& state) {
   if (sampleInterval_ == 0 || state.time < nextSample_) return;
   nextSample_ += sampleInterval_ * std::max(1.0, std::floor((state.time - nextSample_) / sampleInterval_) + 1);
   const sim::BedExtent e = sim::measureBedExtent(model, state);
-  const double hRel = sim::computeBedStats(model, state).hRel;
+  const double hRel = sim::computeBedStats(model, state, false).hRel;
   if (!std::isfinite(e.packingFraction) || !std::isfinite(hRel)) return;
   cycle_.add(sim::vibrationPhase(model.vibration, state.time), e.bottom, e.packingFraction, hRel);
 }

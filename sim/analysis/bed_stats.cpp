@@ -89,7 +89,7 @@ void granularTemperatures(const Model& model, const State& state, BedStats& b) {
 
 }  // namespace
 
-BedStats computeBedStats(const Model& model, const State& state) {
+BedStats computeBedStats(const Model& model, const State& state, bool temperatures) {
   BedStats b;
   const BoxMotion box = particleFrameAt(model, state.time);  // the bottom plate (the particle frame) in the lab
   b.time = state.time;
@@ -122,7 +122,7 @@ BedStats computeBedStats(const Model& model, const State& state) {
     b.bedHeight = sum / top;
     b.bedBottom = std::max(0.0, lowest);
   }
-  granularTemperatures(model, state, b);
+  if (temperatures) granularTemperatures(model, state, b);
   return b;
 }
 

@@ -32,7 +32,9 @@ struct BedStats {
 
 constexpr double temperatureCellDiameters = 4.0;
 
-BedStats computeBedStats(const Model& model, const State& state);
+// temperatures = false leaves granularTemperature and temperatureRatioLocal out (two more passes
+// over the particles), for callers that only need heights.
+BedStats computeBedStats(const Model& model, const State& state, bool temperatures = true);
 
 // indices of the densest and lightest species (h_rel = h[densest] - h[lightest])
 int densestSpecies(const Model& model);
