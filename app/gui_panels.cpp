@@ -10,6 +10,7 @@
 #include "app/gui_session.h"
 #include "app/scene_files.h"
 #include "render/colormap.h"
+#include "sim/analysis/bed_stats.h"
 #include "sim/gas/flow_solver.h"
 #include "sim/scene/compile_scene.h"
 
@@ -204,6 +205,11 @@ void statsPanel(GuiSession& s) {
   plot("h_rel = <h> bronze - <h> glass [mm]", s.hRel);
   plot("bed height (top 5 %) [mm]", s.bedHeight);
   plot("gap between bed and plate [mm]", s.gap);
+  if (!s.temperatureRatio.values.empty()) {  // granular temperatures, bed_stats.h: 1 equal, m_l / m_d equipartition
+    const std::string label = "theta " + s.model.species[sim::densestSpecies(s.model)].name + "/" +
+                              s.model.species[sim::lightestSpecies(s.model)].name + ", shared cells";
+    plot(label.c_str(), s.temperatureRatio);
+  }
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ void GuiSession::load(const std::string& path, const std::vector<std::string>& o
   resetCounts.clear();
   for (const sim::Species& s : model.species) resetCounts.push_back(s.count);
   resetBoxMm = {float(model.box.size.x * 1e3), float(model.box.size.y * 1e3), float(model.box.size.z * 1e3)};
-  hRel = bedHeight = gap = Series{};
+  hRel = bedHeight = gap = temperatureRatio = Series{};
   if (view.clipOffset == 0) view.clipOffset = 0.5 * model.box.size.y;
 }
 
@@ -96,7 +96,7 @@ void GuiSession::loadState(const std::string& path) {
   controlError.clear();
   controlNotice = joinNotices(notices);
   banner.clear();
-  hRel = bedHeight = gap = Series{};
+  hRel = bedHeight = gap = temperatureRatio = Series{};
 }
 
 std::vector<std::string> GuiSession::resetOverrides() const {
@@ -167,8 +167,10 @@ void GuiSession::advance() {
 }
 
 void GuiSession::sample() {
-  const sim::BedStats b = sim::computeBedStats(model, state, false);
+  const bool twoDensities = sim::densestSpecies(model) != sim::lightestSpecies(model);
+  const sim::BedStats b = sim::computeBedStats(model, state, twoDensities);
   hRel.push(float(b.hRel * 1e3));
+  if (twoDensities) temperatureRatio.push(float(b.temperatureRatioLocal));
   bedHeight.push(float(b.bedHeight * 1e3));
   gap.push(float(b.bedBottom * 1e3));
 }

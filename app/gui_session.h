@@ -70,6 +70,7 @@ struct GuiSession {
 
   // statistics
   Series hRel, bedHeight, gap;          // [mm]
+  Series temperatureRatio;              // theta densest / theta lightest where they meet [-] (sim/analysis/bed_stats.h)
   double simPerWall = 0;                // simulated seconds per wall second
   double lastStepWall = 0;              // wall seconds spent stepping in the last frame
   long long frame = 0;
