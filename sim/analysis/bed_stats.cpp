@@ -32,7 +32,10 @@ void granularTemperatures(const Model& model, const State& state, BedStats& b) {
   b.temperatureRatioLocal = 0;
   double xMin = 1e300, xMax = -1e300, zMin = 1e300, zMax = -1e300, diameterSum = 0;
   int n = 0;
-  auto inBed = [&](int i) { return state.invMass[i] != 0 && !model.isIntruder(state.species[i]); };
+  auto inBed = [&](int i) {  // a non-finite particle (a run about to stop unstable) has no cell
+    return state.invMass[i] != 0 && !model.isIntruder(state.species[i]) && std::isfinite(state.position[i].x) &&
+           std::isfinite(state.position[i].z);
+  };
   for (int i = 0; i < state.nParticles; ++i) {
     if (!inBed(i)) continue;
     xMin = std::min(xMin, state.position[i].x), xMax = std::max(xMax, state.position[i].x);
@@ -42,14 +45,16 @@ void granularTemperatures(const Model& model, const State& state, BedStats& b) {
   }
   if (n < 2) return;
   const double cell = temperatureCellDiameters * diameterSum / n;
-  const int nx = int((xMax - xMin) / cell) + 1, nz = int((zMax - zMin) / cell) + 1;
+  constexpr double maxCellsPerAxis = 1024;  // a particle flung far away must not allocate without bound
+  const int nx = int(std::min(maxCellsPerAxis, (xMax - xMin) / cell + 1));
+  const int nz = int(std::min(maxCellsPerAxis, (zMax - zMin) / cell + 1));
   const size_t nCells = size_t(nx) * nz, ns = size_t(model.nSpecies);
   std::vector<double> mass(nCells, 0.0);
   std::vector<Vec3> momentum(nCells, Vec3{0, 0, 0});
   std::vector<int> members(nCells, 0);
   auto cellOf = [&](int i) {
-    const int cx = std::min(nx - 1, int((state.position[i].x - xMin) / cell));
-    const int cz = std::min(nz - 1, int((state.position[i].z - zMin) / cell));
+    const int cx = int(std::min(double(nx - 1), (state.position[i].x - xMin) / cell));
+    const int cz = int(std::min(double(nz - 1), (state.position[i].z - zMin) / cell));
     return size_t(cz) * nx + cx;
   };
   for (int i = 0; i < state.nParticles; ++i) {

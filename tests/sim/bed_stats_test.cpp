@@ -41,6 +41,7 @@ TEST(BedStats, GranularTemperatureOfOneCellIsExact) {
     add(s, {2e-4, 0, 2e-4}, bulk + Vec3{0, 0, -2}, 3.0, 1);
     add(s, {5e-3, 0, 5e-3}, {0, 0, 0}, 1.0, 0);     // alone in its cell (cells 8e-4 wide): left out
     add(s, {0, 0, 0}, {100, 0, 0}, 0.0, 0);         // glued wall particle: not part of the bed
+    add(s, {1e6, 0, -1e6}, {0, 0, 0}, 1.0, 1);      // flung far away: capped cells, alone in its cell
     const BedStats b = computeBedStats(model, s);
     ASSERT_EQ(b.granularTemperature.size(), 2u);
     EXPECT_NEAR(b.granularTemperature[0], 2.0 / 6.0, 1e-12);  // (1 + 1) / (3 * 2)
