@@ -8,17 +8,10 @@
 #include <cstdio>
 #include <random>
 
+#include "support/fixture.h"
+
 namespace vibrobed::sim {
 namespace {
-
-Model twoSpecies() {
-  Model model;
-  model.nSpecies = 2;
-  model.species.resize(2);
-  model.species[0].name = "glass", model.species[0].density = 2525;
-  model.species[1].name = "bronze", model.species[1].density = 8900;
-  return model;
-}
 
 void add(State& s, Vec3 x, Vec3 v, double mass, int species, double radius = 1e-4) {
   s.position.push_back(x);
@@ -32,7 +25,7 @@ void add(State& s, Vec3 x, Vec3 v, double mass, int species, double radius = 1e-
 }
 
 TEST(BedStats, GranularTemperatureOfOneCellIsExact) {
-  const Model model = twoSpecies();
+  const Model model = test::glassAndBronze();
   for (const Vec3 bulk : {Vec3{0, 0, 0}, Vec3{5, -1, 3}}) {  // the cell's mean velocity drops out
     State s;
     add(s, {1e-4, 0, 1e-4}, bulk + Vec3{1, 0, 0}, 1.0, 0);
@@ -51,7 +44,7 @@ TEST(BedStats, GranularTemperatureOfOneCellIsExact) {
 }
 
 TEST(BedStats, GranularTemperatureUsesTheMassAveragedCellVelocity) {
-  const Model model = twoSpecies();
+  const Model model = test::glassAndBronze();
   State s;
   add(s, {1e-4, 0, 1e-4}, {1, 0, 0}, 1.0, 0);
   add(s, {2e-4, 0, 1e-4}, {0, 0, 0}, 3.0, 1);  // u = (1/4, 0, 0)
@@ -61,7 +54,7 @@ TEST(BedStats, GranularTemperatureUsesTheMassAveragedCellVelocity) {
 }
 
 TEST(BedStats, GranularTemperatureLeavesOutTheIntruder) {
-  Model model = twoSpecies();
+  Model model = test::glassAndBronze();
   model.intruder.enabled = true;
   model.intruder.species = 1;
   State s;
@@ -77,7 +70,7 @@ TEST(BedStats, GranularTemperatureLeavesOutTheIntruder) {
 // its own mean flow of ~10 m/s (7 thermal speeds): theta_s = T / m_s, less the 1/N share of a
 // cell's own mean (~0.3 % at ~400 particles per cell).
 TEST(BedStats, MaxwellianSpeciesGiveTheirTemperaturesInAMovingBed) {
-  const Model model = twoSpecies();
+  const Model model = test::glassAndBronze();
   const double T = 2e-9, m[2] = {1e-9, 3.5e-9}, cell = 8e-4;  // 4 diameters of 2e-4 m
   State s;
   std::mt19937 rng(7);
@@ -104,7 +97,7 @@ TEST(BedStats, MaxwellianSpeciesGiveTheirTemperaturesInAMovingBed) {
 // Hot glass at the top, cold bronze below, each at its own place: the species means differ by 100x,
 // but where the two share cells they are equally agitated, and the local ratio says so.
 TEST(BedStats, LocalTemperatureRatioComparesTheSpeciesWhereTheyMeet) {
-  const Model model = twoSpecies();
+  const Model model = test::glassAndBronze();
   const double cell = 8e-4;
   State s;
   std::mt19937 rng(3);

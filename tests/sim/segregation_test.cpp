@@ -7,6 +7,8 @@
 #include <cmath>
 #include <functional>
 
+#include "support/fixture.h"
+
 namespace vibrobed::sim {
 namespace {
 
@@ -103,11 +105,7 @@ TEST(Segregation, DegenerateProfiles) {
 
 TEST(Segregation, ProfileOfState) {
   // species 1 dense on top of species 0: two layers of 4 particles each
-  Model model;
-  model.nSpecies = 2;
-  model.species.resize(2);
-  model.species[0].name = "glass", model.species[0].density = 2525;
-  model.species[1].name = "bronze", model.species[1].density = 8900;
+  const Model model = test::glassAndBronze();
   State state;
   for (int k = 0; k < 8; ++k) {
     state.position.push_back({0, 0, k < 4 ? 1e-4 : 2.5e-4});
