@@ -30,11 +30,12 @@ namespace {
 
 bool gProgressOpen = false;  // a progress line without its newline is on stderr
 
-void progress(double t, double end, double wall, bool final) {
+// t0: where this process started (a resumed run's checkpoint time); the settling before t = 0 is not counted
+void progress(double t, double t0, double end, double wall, bool final) {
   const double done = end > 0 ? std::clamp(t / end, 0.0, 1.0) : 1.0;
-  const double simulated = std::max(t, 0.0);
+  const double simulated = std::max(t, 0.0) - std::max(t0, 0.0);
   const double ratio = wall > 0 ? simulated / wall : 0;
-  const double eta = ratio > 0 ? (end - simulated) / ratio : 0;
+  const double eta = ratio > 0 ? (end - std::max(t, 0.0)) / ratio : 0;
   std::fprintf(stderr, "\r  %5.1f %%  t = %.4f s  sim/wall = %.3g  ETA %.0f s   %s", 100 * done, t, ratio, eta,
                final ? "\n" : "");
   std::fflush(stderr);
@@ -107,6 +108,7 @@ int runHeadless(const RunOptions& opt) {
 
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
+  const double startTime = state.time;  // > 0 after --resume
   auto wall = [&start]() { return std::chrono::duration<double>(Clock::now() - start).count(); };
   double& nextOutput = run.nextOutput;
   double nextProgress = 1.0;
@@ -174,7 +176,7 @@ int runHeadless(const RunOptions& opt) {
       field.afterStep(model, state);
       impact.afterStep(model, state);
       if (!opt.quiet && wall() > nextProgress) {
-        progress(state.time, model.endTime, wall(), false);
+        progress(state.time, startTime, model.endTime, wall(), false);
         nextProgress = wall() + 1.0;
       }
     }
@@ -197,7 +199,7 @@ int runHeadless(const RunOptions& opt) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   const double seconds = wall();
-  if (!opt.quiet) progress(state.time, model.endTime, seconds, true);
+  if (!opt.quiet) progress(state.time, startTime, model.endTime, seconds, true);
   if (!frames.finish() && exitCode == 0) exitCode = 1;
   if (frames.framesWritten() > 0 && !frames.framesDir().empty()) std::fprintf(stderr, "vibrobed: %d frames in %s\n", frames.framesWritten(), frames.framesDir().c_str());
 

@@ -103,6 +103,27 @@ TEST(CheckpointRun, SplitRunMatchesTheRunThatNeverStopped) {
   EXPECT_NE(r.output.find("end time"), std::string::npos);
 }
 
+// The progress line of a resumed run counts only what this process simulated: 0.024 -> 0.03 s is
+// 0.006 s over its own wall time (before the fix it divided all 0.03 s by it, five times too fast).
+TEST(CheckpointRun, ResumedProgressCountsOnlyThisSegment) {
+  const fs::path out = kDir / "progress";
+  fs::remove_all(out);
+  Result r = runBinary(runArgs(out) + " --threads 1 --time 0.024 --checkpoint-every 1");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  r = runBinary("run " + sceneFile().string() + " --out " + out.string() + " --threads 1 --resume");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const size_t at = r.output.rfind("sim/wall = ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const double shown = std::stod(r.output.substr(at + 11));
+  const std::string json = readFile(out / "summary.json");
+  const size_t w = json.find("\"wall_time\": ");
+  ASSERT_NE(w, std::string::npos) << json;
+  const double wall = std::stod(json.substr(w + 13));
+  const double expected = (0.03 - 0.024) / wall;
+  std::printf("resumed segment: sim/wall shown %.4g, 0.006 s / %.3f s = %.4g\n", shown, wall, expected);
+  EXPECT_NEAR(shown / expected, 1.0, 0.02);  // %.3g on the line, and the line's clock read just before the summary's
+}
+
 // starts `vibrobed run` on the test bed into OUT (with --checkpoint-every EVERY unless empty), sends
 // SIGTERM once the run (t >= 0) has begun and returns the wait status
 int runAndSigterm(const fs::path& out, const char* every) {
