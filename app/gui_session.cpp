@@ -167,7 +167,7 @@ void GuiSession::advance() {
 }
 
 void GuiSession::sample() {
-  const bool twoDensities = sim::densestSpecies(model) != sim::lightestSpecies(model);
+  const bool twoDensities = sim::hasTwoDensities(model);
   const sim::BedStats b = sim::computeBedStats(model, state, twoDensities);
   hRel.push(float(b.hRel * 1e3));
   if (twoDensities) temperatureRatio.push(float(b.temperatureRatioLocal));

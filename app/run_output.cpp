@@ -22,7 +22,7 @@ std::string statsHeader(const sim::Model& model) {
   h += ",h_rel,bed_height,bed_gap,neighbor_rebuilds";
   for (int k = 0; k < model.nSpecies; ++k)
     if (!model.isIntruder(k)) h += ",granular_temperature_" + model.species[k].name;
-  if (sim::densestSpecies(model) != sim::lightestSpecies(model)) h += ",granular_temperature_ratio";
+  if (sim::hasTwoDensities(model)) h += ",granular_temperature_ratio";
   if (model.gas.enabled) h += ",gas_mass,gas_mass_change,pressure_iterations,max_mass_defect,bed_pressure_drop";
   return h;
 }
@@ -69,7 +69,7 @@ void StatsWriter::writeRow(const sim::Model& model, const sim::State& state, con
   std::fprintf(file_, ",%.9g,%.9g,%.9g,%lld", b.hRel, b.bedHeight, b.bedBottom, work.neighbors.builds);
   for (int k = 0; k < model.nSpecies; ++k)
     if (!model.isIntruder(k)) std::fprintf(file_, ",%.6g", b.granularTemperature[k]);
-  if (sim::densestSpecies(model) != sim::lightestSpecies(model)) std::fprintf(file_, ",%.6g", b.temperatureRatioLocal);
+  if (sim::hasTwoDensities(model)) std::fprintf(file_, ",%.6g", b.temperatureRatioLocal);
   if (model.gas.enabled) {
     const sim::GasStats g = sim::gasStats(model, state, work);
     std::fprintf(file_, ",%.12g,%.6g,%d,%.6g,%.9g", g.mass, g.relativeMassChange, g.pressureIterations, g.maxMassDefect,

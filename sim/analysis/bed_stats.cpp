@@ -80,8 +80,8 @@ void granularTemperatures(const Model& model, const State& state, BedStats& b) {
     for (size_t c = 0; c < nCells; ++c) total += sum[c * ns + s], count += counted[c * ns + s];
     b.granularTemperature[s] = count ? total / (3.0 * count) : 0.0;
   }
+  if (!hasTwoDensities(model)) return;
   const size_t d = size_t(densestSpecies(model)), l = size_t(lightestSpecies(model));
-  if (d == l) return;
   double top = 0, bottom = 0;
   for (size_t c = 0; c < nCells; ++c) {
     const int nd = counted[c * ns + d], nl = counted[c * ns + l];

@@ -39,5 +39,7 @@ BedStats computeBedStats(const Model& model, const State& state, bool temperatur
 // indices of the densest and lightest species (h_rel = h[densest] - h[lightest])
 int densestSpecies(const Model& model);
 int lightestSpecies(const Model& model);
+// the bed has two densities, so h_rel and BedStats::temperatureRatioLocal compare two species
+inline bool hasTwoDensities(const Model& model) { return densestSpecies(model) != lightestSpecies(model); }
 
 }  // namespace vibrobed::sim
