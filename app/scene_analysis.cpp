@@ -155,10 +155,33 @@ void FieldAnalysis::write(const sim::Model& model, const std::string& dir, JsonO
     summary.add("field_rms_noise", noise);
   else
     summary.addRaw("field_rms_noise", "null");
-  char noiseText[64] = "";
-  if (noise >= 0) std::snprintf(noiseText, sizeof noiseText, " (sampling noise %.2g m/s)", noise);
-  std::fprintf(stderr, "vibrobed: velocity field over %d samples, %d windows: v_z 10-90 %% range %.4g m/s, RMS %.4g m/s%s\n",
-               velocity_.fields(), windows, hz.p90 - hz.p10, sim::spatialRms(v.vx, v.vz, &mask), noiseText);
+  // the error of field_rms itself (a scalar over many windows, far below the per-window noise):
+  // jackknife over kJackknifeGroups runs of blocks; 4 and 16 groups beside it show whether the
+  // groups are long enough to be independent (the error stops growing with the group length)
+  const sim::JackknifeRms jack = sim::jackknifeRms(blocks_, mask, kJackknifeGroups);
+  if (jack.groups == kJackknifeGroups) {
+    summary.add("field_rms_error", jack.error);
+    summary.add("field_rms_debiased", jack.debiased);
+    summary.add("field_rms_error_groups", jack.groups);
+    std::string blocking = "{";
+    for (int g : {kJackknifeGroups / 2, kJackknifeGroups, 2 * kJackknifeGroups}) {
+      const sim::JackknifeRms j = sim::jackknifeRms(blocks_, mask, g);
+      if (j.groups != g) continue;
+      char item[64];
+      std::snprintf(item, sizeof item, "%s\"%d\": %.6g", blocking.size() > 1 ? ", " : "", g, j.error);
+      blocking += item;
+    }
+    summary.addRaw("field_rms_error_blocking", blocking + "}");
+  } else {
+    summary.addRaw("field_rms_error", "null");
+    summary.addRaw("field_rms_debiased", "null");
+  }
+  char noiseText[64] = "", errorText[96] = "";
+  if (noise >= 0) std::snprintf(noiseText, sizeof noiseText, " (sampling noise %.2g m/s per window)", noise);
+  if (jack.groups == kJackknifeGroups)
+    std::snprintf(errorText, sizeof errorText, ", +- %.2g m/s (debiased %.4g m/s)", jack.error, jack.debiased);
+  std::fprintf(stderr, "vibrobed: velocity field over %d samples, %d windows: v_z 10-90 %% range %.4g m/s, RMS %.4g m/s%s%s\n",
+               velocity_.fields(), windows, hz.p90 - hz.p10, sim::spatialRms(v.vx, v.vz, &mask), errorText, noiseText);
 }
 
 ImpactAnalysis::ImpactAnalysis(const sim::Model& model) {

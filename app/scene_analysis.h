@@ -23,7 +23,10 @@ class FieldAnalysis {
   // velocity_field.csv, flux_field.csv, histogram_vx.csv, histogram_vz.csv; summary keys
   // convection_vz_p10 / _p90 / convection_strength (table 3.1), field_rms / flux_rms (eq. 5.2),
   // and field_rms_noise: the RMS over the analysed windows of half the difference between the
-  // fields of the first and the second half of the samples, the sampling noise of the average.
+  // fields of the first and the second half of the samples, the sampling noise of the average;
+  // field_rms_error / field_rms_debiased: the jackknife error of field_rms and its bias-corrected
+  // value over 8 groups of consecutive samples (sim::jackknifeRms), and field_rms_error_blocking
+  // the error over 4, 8 and 16 groups.
   void write(const sim::Model& model, const std::string& dir, JsonObject& summary) const;
   // The windows analysed: in [field_z_min, field_z_max] and holding at least a quarter of the
   // fullest window's mean particle count (the bed, not the dilute top or the freeboard).
@@ -45,6 +48,7 @@ class FieldAnalysis {
   // the velocity samples in consecutive blocks of blockSize_ samples (at most kMaxBlocks; when
   // full, neighbours merge and the size doubles), to split the samples into halves at the end
   static constexpr size_t kMaxBlocks = 32;
+  static constexpr int kJackknifeGroups = 8;  // field_rms_error (sim::jackknifeRms)
   std::vector<sim::FieldAverage> blocks_;
   int blockSize_ = 1;
 };

@@ -259,6 +259,48 @@ double splitHalfNoise(const VelocityGrid& a, const VelocityGrid& b, const std::v
   return count > 0 ? 0.5 * spatialRms(d.vx, d.vz, &both) : -1.0;
 }
 
+JackknifeRms jackknifeRms(const std::vector<FieldAverage>& blocks, const std::vector<uint8_t>& mask, int groups) {
+  JackknifeRms r;
+  std::vector<const FieldAverage*> used;
+  for (const FieldAverage& b : blocks)
+    if (b.fields() > 0) used.push_back(&b);
+  const int g = std::min<int>(groups, int(used.size()));
+  if (g < 2) return r;
+  std::vector<FieldAverage> group(g);  // block i of n goes to group i g / n: equal runs of blocks
+  for (size_t i = 0; i < used.size(); ++i) group[i * g / used.size()].merge(*used[i]);
+  FieldAverage all;
+  for (const FieldAverage& x : group) all.merge(x);
+  std::vector<VelocityGrid> without(g);
+  for (int i = 0; i < g; ++i) {
+    FieldAverage rest;
+    for (int j = 0; j < g; ++j)
+      if (j != i) rest.merge(group[j]);
+    without[i] = rest.mean();
+  }
+  const VelocityGrid whole = all.mean();
+  if (mask.size() != whole.size()) throw std::invalid_argument("jackknifeRms: mask on a different grid");
+  std::vector<uint8_t> common = mask;
+  int windows = 0;
+  for (size_t k = 0; k < common.size(); ++k) {
+    bool ok = common[k] && whole.valid[k];
+    for (const VelocityGrid& w : without) ok = ok && w.valid[k];
+    windows += common[k] = ok;
+  }
+  if (windows == 0) return r;
+  std::vector<double> partial(g);
+  double mean = 0;
+  for (int i = 0; i < g; ++i) mean += partial[i] = spatialRms(without[i].vx, without[i].vz, &common);
+  mean /= g;
+  double spread = 0;
+  for (double p : partial) spread += (p - mean) * (p - mean);
+  r.rms = spatialRms(whole.vx, whole.vz, &common);
+  r.error = std::sqrt((g - 1.0) / g * spread);
+  r.debiased = g * r.rms - (g - 1.0) * mean;
+  r.groups = g;
+  r.windows = windows;
+  return r;
+}
+
 std::vector<uint8_t> interiorMask(const VelocityGrid& field, const std::vector<double>& particlesPerWindow,
                                   const Model& model, double margin, int clearanceRows, double fill,
                                   double zPlate) {

@@ -97,6 +97,21 @@ VelocityGrid difference(const VelocityGrid& a, const VelocityGrid& b);
 // noise of the whole); -1 when no window qualifies.
 double splitHalfNoise(const VelocityGrid& a, const VelocityGrid& b, const std::vector<uint8_t>& mask);
 
+// The sampling error of the spatial RMS (eq. 5.2) of a time average made of consecutive blocks of
+// samples, by the delete-one-group jackknife (Efron & Stein 1981; the blocks are merged into
+// `groups` runs of neighbouring blocks so that samples correlated in time stay in one group, as in
+// Flyvbjerg & Petersen 1989). On the windows of mask valid in every leave-one-out average:
+//   rms      the RMS of the whole average,
+//   error    sqrt((G-1)/G sum_i (rms_(i) - mean rms_(.))^2), its standard error,
+//   debiased G rms - (G-1) mean rms_(.), which removes the upward bias of a finite average
+//            (|v + n|^2 averages to |v|^2 + |n|^2, the noise term falling as 1 / samples).
+// All -1 (groups 0) with fewer than two blocks or no window left.
+struct JackknifeRms {
+  double rms = -1, error = -1, debiased = -1;
+  int groups = 0, windows = 0;
+};
+JackknifeRms jackknifeRms(const std::vector<FieldAverage>& blocks, const std::vector<uint8_t>& mask, int groups);
+
 // Windows of the bed interior (thesis §3.4.1: PIV fails near the walls and at the expanding top):
 // centre at least `margin` [m] from the side walls x = 0 and x = L_x and from the plate z = 0
 // (z = zPlate in the lab frame), and this window and the one

@@ -77,6 +77,21 @@ TEST(FieldNoise, SplitHalvesFindTheSamplingNoiseOfTheAverage) {
               "(mean field %.3g, sqrt(u^2 + noise^2) = %.4g); halves %.4g / %.4g\n",
               samples, windows, measured, expected, rms, u, std::sqrt(u * u + expected * expected),
               number(s, "field_rms_first_half"), number(s, "field_rms_second_half"));
+  // field_rms_error: with s_k^2 = sigma^2 / (n_k samples) per component, var(RMS^2) =
+  // 4 sum_k s_k^2 (u^2 + s_k^2) / W^2 and SE = sqrt(var) / (2 RMS); one realization, 8 groups
+  double var = 0;
+  for (size_t k = 0; k < mask.size(); ++k)
+    if (mask[k]) {
+      const double s2 = sigma * sigma / (n[k] * samples);
+      var += 4 * s2 * (u * u + s2);
+    }
+  const double analytic = std::sqrt(var) / windows / (2 * u);
+  const double error = number(s, "field_rms_error"), debiased = number(s, "field_rms_debiased");
+  std::printf("field RMS error %.3g m/s (analytic %.3g), debiased RMS %.5g m/s (mean field %.3g)\n", error, analytic,
+              debiased, u);
+  EXPECT_NEAR(error, analytic, 0.6 * analytic);  // a single jackknife over 8 groups scatters by ~27 %
+  EXPECT_NEAR(debiased, u, 3 * analytic);
+  EXPECT_EQ(number(s, "field_rms_error_groups"), 8);
   ASSERT_GT(windows, 8);
   EXPECT_EQ(number(s, "field_samples"), samples);
   EXPECT_NEAR(measured, expected, 0.2 * expected);

@@ -179,10 +179,11 @@ TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
   std::vector<double> rms;
   for (size_t k = 0; k < gamma.size(); ++k) {
     rms.push_back(number(s[k], "field_rms"));
-    std::printf("S6 10 Hz, Gamma %g: RMS velocity %.4g m/s (thesis table 5.4: %.3g; sampling noise %.3g m/s), RMS flux "
-                "%.4g m/s (table 5.3: %.3g), %g fields, %g windows\n",
-                gamma[k], rms[k], thesis[k], number(s[k], "field_rms_noise"), number(s[k], "flux_rms"), thesisFlux[k],
-                number(s[k], "field_samples"), number(s[k], "field_windows"));
+    std::printf("S6 10 Hz, Gamma %g: RMS velocity %.4g +- %.2g m/s, debiased %.4g (thesis table 5.4: %.3g; noise per "
+                "window %.3g m/s), RMS flux %.4g m/s (table 5.3: %.3g), %g fields, %g windows\n",
+                gamma[k], rms[k], number(s[k], "field_rms_error"), number(s[k], "field_rms_debiased"), thesis[k],
+                number(s[k], "field_rms_noise"), number(s[k], "flux_rms"), thesisFlux[k], number(s[k], "field_samples"),
+                number(s[k], "field_windows"));
   }
   for (size_t k = 1; k < gamma.size(); ++k) EXPECT_GT(rms[k], rms[k - 1]) << "Gamma " << gamma[k] << " vs " << gamma[k - 1];
 }

@@ -1,6 +1,7 @@
 // Tests sim/analysis/particle_field.cpp: the window grid equals computePiv's, eqs. 3.4-3.5 for a
 // uniform displacement, the front-layer selection, the solids flux, time averaging, the halfway
-// placement (no false flow from jiggling particles), the visible layer and the split-half noise.
+// placement (no false flow from jiggling particles), the visible layer, the split-half noise and
+// the jackknife error of the spatial RMS.
 #include "sim/analysis/particle_field.h"
 
 #include <gtest/gtest.h>
@@ -200,6 +201,78 @@ TEST(ParticleFieldTest, SplitHalfNoiseIsTheNoiseOfTheMean) {
     }
   EXPECT_NEAR(std::sqrt(sum / count), expected, 0.05 * expected);
   EXPECT_EQ(splitHalfNoise(halves[0].mean(), halves[1].mean(), std::vector<uint8_t>(grid.size(), 0)), -1.0);
+}
+
+// A fixed field seen through Gaussian noise, sigma per component per sample, the noise held for
+// `hold` consecutive samples (correlated in time) and independent between runs: `samples` samples
+// in blocks of 8, as FieldAnalysis keeps them.
+std::vector<FieldAverage> noisyBlocks(const PivField& grid, const PixelMapping& m, const std::vector<double>& ux,
+                                      const std::vector<double>& uz, double sigma, int samples, int hold,
+                                      std::mt19937& rng) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<FieldAverage> blocks((samples + 7) / 8);
+  VelocityGrid v = pivVelocity(grid, m, 1.0);
+  for (int s = 0; s < samples; ++s) {
+    if (s % hold == 0)
+      for (size_t k = 0; k < v.size(); ++k) {
+        v.vx[k] = ux[k] + sigma * gauss(rng);
+        v.vz[k] = uz[k] + sigma * gauss(rng);
+        v.valid[k] = 1;
+      }
+    blocks[s / 8].add(v);
+  }
+  return blocks;
+}
+
+// Over 300 realizations of 200 noisy samples of a fixed field, the jackknife error of the RMS is
+// the scatter of the RMS between realizations and the analytic one: with s^2 = sigma^2 / (samples /
+// hold) per component of the mean, var(RMS^2) = 4 s^2 sum_w (|u_w|^2 + s^2) / W^2 and
+// SE(RMS) = sqrt(var(RMS^2)) / (2 RMS). The RMS is biased up by about s^2 / RMS; the debiased one
+// is not. Independent samples and samples correlated over 4 in a row.
+TEST(ParticleFieldTest, JackknifeErrorOfTheRmsIsItsScatterAndRemovesTheNoiseBias) {
+  const PivField grid = pivWindowGrid(128, 128, PivOptions{});
+  const PixelMapping m{1000, 0, 0.128, 128, 128};
+  std::vector<double> ux(grid.size()), uz(grid.size());
+  double trueSquare = 0;
+  for (size_t k = 0; k < grid.size(); ++k) {
+    ux[k] = 0.1 * std::sin(0.3 * double(k));
+    uz[k] = 0.05 * std::cos(0.7 * double(k));
+    trueSquare += ux[k] * ux[k] + uz[k] * uz[k];
+  }
+  const double W = double(grid.size()), trueRms = std::sqrt(trueSquare / W);
+  const std::vector<uint8_t> mask(grid.size(), 1);
+  for (int hold : {1, 4}) {
+    const double sigma = 0.1, samples = 200, s2 = sigma * sigma / (samples / hold);
+    const double analytic = std::sqrt(4 * s2 * (trueSquare + W * 2 * s2)) / W / (2 * trueRms);
+    const double bias = std::sqrt(trueRms * trueRms + 2 * s2) - trueRms;
+    std::mt19937 rng(11 + hold);
+    const int realizations = 300;
+    double sumRms = 0, sumRms2 = 0, sumError = 0, sumDebiased = 0;
+    for (int r = 0; r < realizations; ++r) {
+      const JackknifeRms j = jackknifeRms(noisyBlocks(grid, m, ux, uz, sigma, int(samples), hold, rng), mask, 8);
+      ASSERT_EQ(j.groups, 8);
+      ASSERT_EQ(j.windows, int(grid.size()));
+      sumRms += j.rms;
+      sumRms2 += j.rms * j.rms;
+      sumError += j.error;
+      sumDebiased += j.debiased;
+    }
+    const double meanRms = sumRms / realizations, meanError = sumError / realizations;
+    const double scatter = std::sqrt(sumRms2 / realizations - meanRms * meanRms);
+    const double meanDebiased = sumDebiased / realizations, ofTheMean = scatter / std::sqrt(realizations);
+    std::printf("hold %d: %zu windows, true RMS %.5f m/s; mean RMS %.5f (bias %.2e, expected %.2e), debiased %.5f "
+                "(off by %.1e, the mean's error %.1e); jackknife error %.3e, scatter %.3e, analytic %.3e\n",
+                hold, grid.size(), trueRms, meanRms, meanRms - trueRms, bias, meanDebiased, meanDebiased - trueRms,
+                ofTheMean, meanError, scatter, analytic);
+    EXPECT_NEAR(scatter, analytic, 0.1 * analytic);
+    EXPECT_NEAR(meanError, analytic, 0.1 * analytic);
+    EXPECT_NEAR(meanRms - trueRms, bias, 0.2 * bias);
+    EXPECT_LT(std::abs(meanDebiased - trueRms), std::max(0.1 * bias, 3 * ofTheMean));
+  }
+  // too few blocks, or no window
+  std::mt19937 rng(3);
+  EXPECT_EQ(jackknifeRms(noisyBlocks(grid, m, ux, uz, 0.1, 8, 1, rng), mask, 8).groups, 0);
+  EXPECT_EQ(jackknifeRms(noisyBlocks(grid, m, ux, uz, 0.1, 64, 1, rng), std::vector<uint8_t>(grid.size(), 0), 8).error, -1.0);
 }
 
 }  // namespace
