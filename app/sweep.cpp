@@ -180,7 +180,11 @@ bool runPoints(const Sweep& sw, const std::vector<int>& pending) {
 int collect(const Sweep& sw) {
   std::string csv = "point";
   for (const SweepAxis& a : sw.axes) csv += "," + a.name;
-  csv += ",classification,final_h_rel,status,wall_time\n";
+  // what each run measured, empty where its scene has no such analysis (docs/scenes.md)
+  const char* measured[] = {"segregation_intensity", "convection_strength", "field_rms", "field_rms_error", "z_c"};
+  csv += ",classification,final_h_rel";
+  for (const char* key : measured) csv += std::string(",") + key;
+  csv += ",status,wall_time\n";
   std::vector<DiagramPoint> diagram;
   int notDone = 0;
   for (const SweepPoint& p : sw.points) {
@@ -191,8 +195,12 @@ int collect(const Sweep& sw) {
     const std::string cls = status == "completed" ? jsonValue(summary, "classification").value_or("") : "";
     csv += std::to_string(p.index);
     for (const std::string& v : p.values) csv += "," + v;
-    csv += "," + cls + "," + jsonValue(summary, "final_h_rel").value_or("") + "," + status + "," +
-           jsonValue(summary, "wall_time").value_or("") + "\n";
+    csv += "," + cls + "," + jsonValue(summary, "final_h_rel").value_or("");
+    for (const char* key : measured) {
+      const std::string v = status == "completed" ? jsonValue(summary, key).value_or("") : "";
+      csv += "," + (v == "null" ? std::string() : v);
+    }
+    csv += "," + status + "," + jsonValue(summary, "wall_time").value_or("") + "\n";
     // f and Gamma from the run itself, else from the grid
     std::optional<std::string> f = jsonValue(summary, "frequency"), g = jsonValue(summary, "gamma");
     for (size_t a = 0; a < sw.axes.size(); ++a) {

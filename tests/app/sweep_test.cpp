@@ -138,7 +138,8 @@ TEST(Sweep, FourPointsMakeResultsAndDiagram) {
   std::printf("%s", r.output.c_str());
   ASSERT_EQ(r.exitCode, 0);
   const std::string csv = readTextFile((out / "results.csv").string());
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "point,frequency,gamma,classification,final_h_rel,status,wall_time");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "point,frequency,gamma,classification,final_h_rel,segregation_intensity,"
+                                           "convection_strength,field_rms,field_rms_error,z_c,status,wall_time");
   EXPECT_EQ(lines(csv), 5);
   EXPECT_NE(csv.find("\n3,60,3,"), std::string::npos);
   EXPECT_EQ(csv.find("failed"), std::string::npos);
@@ -148,6 +149,13 @@ TEST(Sweep, FourPointsMakeResultsAndDiagram) {
   const std::string summary = readTextFile((out / "point_3" / "summary.json").string());
   EXPECT_NEAR(std::stod(jsonValue(summary, "gamma").value()), 3.0, 1e-9);  // Gamma reached the run as A
   EXPECT_TRUE(jsonValue(summary, "classification"));
+  // the row carries what the run measured: its classification, h_rel and segregation intensity,
+  // and no convection or impact figures, which this scene does not analyse
+  const size_t row = csv.find("\n3,60,3,") + 1;
+  EXPECT_EQ(csv.substr(row, csv.find('\n', row) - row),
+            "3,60,3," + jsonValue(summary, "classification").value() + "," + jsonValue(summary, "final_h_rel").value() +
+                "," + jsonValue(summary, "segregation_intensity").value() + ",,,,,completed," +
+                jsonValue(summary, "wall_time").value());
   const sim::GreyImage png = render::readGreyImage((out / "phase_diagram.png").string());
   EXPECT_EQ(png.width, 800);
   EXPECT_EQ(png.height, 480);
