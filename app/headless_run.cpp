@@ -101,6 +101,12 @@ int runHeadless(const RunOptions& opt) {
   std::unique_ptr<StatsWriter> statsFile = opt.resume ? std::make_unique<StatsWriter>(out + "/stats.csv", model, run.statsRows)
                                                       : std::make_unique<StatsWriter>(out + "/stats.csv", model);
   StatsWriter& stats = *statsFile;
+  if (!stats.addedColumns().empty()) {
+    std::string added;
+    for (const std::string& c : stats.addedColumns()) added += (added.empty() ? "" : ", ") + c;
+    std::fprintf(stderr, "vibrobed: notice: %s/stats.csv was begun by an earlier build: %s added, empty in its %d rows before the checkpoint\n",
+                 out.c_str(), added.c_str(), stats.rows());
+  }
   for (const std::string& n : compiled.notices) std::fprintf(stderr, "vibrobed: notice: %s\n", n.c_str());
   std::fprintf(stderr, "vibrobed run %s: %d particles, dt = %.4g s (K_N = %.3g), %d sub-steps per DT, %s\n",
                model.name.c_str(), state.nParticles, model.particleTimeStep, model.stepsPerContact,

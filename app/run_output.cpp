@@ -2,6 +2,7 @@
 // interrupted or unstable run leaves only complete rows; JSON goes through a temp file.
 #include "app/run_output.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -36,14 +37,58 @@ StatsWriter::StatsWriter(const std::string& path, const sim::Model& model) {
   std::fflush(file_);
 }
 
+namespace {
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+}  // namespace
+
 StatsWriter::StatsWriter(const std::string& path, const sim::Model& model, int keepRows) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("--resume: " + path + " is missing (the checkpoint's run wrote it)");
+  const std::string header = statsHeader(model);
+  const std::vector<std::string> columns = splitCsv(header);
+  std::vector<int> from;  // for each column of this build, its place in the file's rows (-1: new)
   std::string line, kept;
   int lines = 0;
+  size_t oldCount = 0;
   while (lines < keepRows + 1 && std::getline(in, line)) {
-    if (lines == 0 && line != statsHeader(model))
-      throw std::runtime_error("--resume: " + path + " has other columns than this scene writes");
+    if (lines == 0) {
+      kept += header + "\n";
+      ++lines;
+      if (line == header) continue;
+      // a run begun by an earlier build: every column it wrote must still be written; the ones
+      // added since stay empty in the rows before the checkpoint
+      const std::vector<std::string> old = splitCsv(line);
+      oldCount = old.size();
+      std::string gone;
+      for (const std::string& c : old)
+        if (std::find(columns.begin(), columns.end(), c) == columns.end()) gone += (gone.empty() ? "" : ", ") + c;
+      if (!gone.empty())
+        throw std::runtime_error("--resume: " + path + " has columns this scene does not write (" + gone +
+                                 "): it was written for another scene or by another build");
+      for (const std::string& c : columns) {
+        const size_t at = std::find(old.begin(), old.end(), c) - old.begin();
+        from.push_back(at < old.size() ? int(at) : -1);
+        if (at == old.size()) added_.push_back(c);
+      }
+      continue;
+    }
+    if (!from.empty()) {
+      const std::vector<std::string> cells = splitCsv(line);
+      if (cells.size() != oldCount)
+        throw std::runtime_error("--resume: " + path + " row " + std::to_string(lines) + " has " +
+                                 std::to_string(cells.size()) + " cells, its header " + std::to_string(oldCount));
+      std::string row;
+      for (size_t k = 0; k < from.size(); ++k) row += (k ? "," : "") + (from[k] >= 0 ? cells[from[k]] : std::string());
+      line = row;
+    }
     kept += line + "\n";
     ++lines;
   }

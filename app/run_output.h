@@ -16,12 +16,16 @@ class StatsWriter {
   StatsWriter(const std::string& path, const sim::Model& model);  // throws std::runtime_error
   // A resumed run: keeps the header and the first keepRows rows of the existing file (the rows
   // up to the checkpoint; later ones came from the run after it) and appends from there.
+  // A file from an earlier build that lacks columns this one writes gets them, empty in the kept
+  // rows (addedColumns()); one with a column this build does not write is refused.
   StatsWriter(const std::string& path, const sim::Model& model, int keepRows);
   ~StatsWriter();
   void writeRow(const sim::Model& model, const sim::State& state, const sim::Workspace& work);
   int rows() const { return rows_; }
+  const std::vector<std::string>& addedColumns() const { return added_; }
 
  private:
+  std::vector<std::string> added_;
   std::FILE* file_ = nullptr;
   int rows_ = 0;
 };

@@ -1,13 +1,15 @@
 // `vibrobed run --checkpoint-every S` / `--resume` through the built binary: a run split in two (and
 // one stopped by SIGTERM) writes the same stats.csv and cycle.csv as the run that never stopped;
 // missing, truncated, corrupt and other-scene checkpoints are refused with a clear error, while a
-// comment added to the scene file does not stop a resume.
+// comment added to the scene file does not stop a resume; a stats.csv from an earlier build gets
+// the columns added since.
 #include <gtest/gtest.h>
 
 #include "support/beds.h"
 #include "support/run_binary.h"
 #include "support/temp_folders.h"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -101,6 +103,87 @@ TEST(CheckpointRun, SplitRunMatchesTheRunThatNeverStopped) {
   std::printf("%s", r.output.c_str());
   EXPECT_NE(r.exitCode, 0);
   EXPECT_NE(r.output.find("end time"), std::string::npos);
+}
+
+// A run begun by an earlier build whose stats.csv lacked columns (here the granular temperatures,
+// added in session 15) resumes: the columns are added, empty in the rows before the checkpoint,
+// and everything else matches the run that never stopped. A file with a column this build does
+// not write is refused with the column named.
+TEST(CheckpointRun, StatsFromAnEarlierBuildGetTheNewColumnsEmpty) {
+  const fs::path out = kDir / "older";
+  fs::remove_all(out);
+  Result r = runBinary(runArgs(out) + " --threads 1 --time 0.013 --checkpoint-every 0.004");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    size_t start = 0;
+    for (size_t at; (at = line.find(',', start)) != std::string::npos; start = at + 1) cells.push_back(line.substr(start, at - start));
+    cells.push_back(line.substr(start));
+    return cells;
+  };
+  auto rows = [&split](const std::string& csv) {
+    std::vector<std::vector<std::string>> t;
+    size_t start = 0;
+    for (size_t at; (at = csv.find('\n', start)) != std::string::npos; start = at + 1) t.push_back(split(csv.substr(start, at - start)));
+    return t;
+  };
+  auto join = [](const std::vector<std::string>& cells) {
+    std::string line;
+    for (size_t k = 0; k < cells.size(); ++k) line += (k ? "," : "") + cells[k];
+    return line + "\n";
+  };
+  // the file as the earlier build wrote it: without the granular_temperature_* columns
+  const std::vector<std::vector<std::string>> first = rows(readFile(out / "stats.csv"));
+  std::vector<bool> dropped;
+  for (const std::string& c : first[0]) dropped.push_back(c.rfind("granular_temperature", 0) == 0);
+  std::string older;
+  for (const auto& row : first) {
+    std::vector<std::string> kept;
+    for (size_t k = 0; k < row.size(); ++k)
+      if (!dropped[k]) kept.push_back(row[k]);
+    older += join(kept);
+  }
+  // the rows the checkpoint keeps: all but the one written at the end of the segment, which the
+  // resumed run writes again
+  const int before = int(first.size()) - 2, removed = int(std::count(dropped.begin(), dropped.end(), true));
+  ASSERT_GE(removed, 3);  // glass, bronze and their ratio
+  std::ofstream(out / "stats.csv", std::ios::trunc) << older;
+
+  r = runBinary(runArgs(out) + " --threads 1 --resume");
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.output.find("begun by an earlier build"), std::string::npos);
+  const std::vector<std::vector<std::string>> plain = rows(readFile(plainRun() / "stats.csv"));
+  const std::vector<std::vector<std::string>> resumed = rows(readFile(out / "stats.csv"));
+  ASSERT_EQ(resumed.size(), plain.size());
+  int empty = 0, same = 0;
+  for (size_t i = 0; i < plain.size(); ++i) {
+    ASSERT_EQ(resumed[i].size(), plain[i].size()) << "row " << i;
+    for (size_t k = 0; k < plain[i].size(); ++k) {
+      if (i >= 1 && int(i) <= before && dropped[k]) {
+        EXPECT_EQ(resumed[i][k], "") << "row " << i << ", " << plain[0][k];
+        ++empty;
+      } else {
+        EXPECT_EQ(resumed[i][k], plain[i][k]) << "row " << i << ", " << plain[0][k];
+        ++same;
+      }
+    }
+  }
+  std::printf("%d rows before the checkpoint, %d columns added: %d cells empty, %d as in the run that never stopped\n",
+              before, removed, empty, same);
+  EXPECT_EQ(empty, before * removed);
+
+  // a column this build does not write
+  r = runBinary(runArgs(out) + " --threads 1 --time 0.013 --checkpoint-every 0.004");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::string csv = readFile(out / "stats.csv");
+  csv.insert(csv.find('\n'), ",made_up_column");
+  for (size_t at = csv.find('\n') + 1; (at = csv.find('\n', at)) != std::string::npos; at += 3) csv.insert(at, ",0");
+  std::ofstream(out / "stats.csv", std::ios::trunc) << csv;
+  r = runBinary(runArgs(out) + " --threads 1 --resume");
+  std::printf("extra column: %s", r.output.c_str());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("made_up_column"), std::string::npos);
 }
 
 // The progress line of a resumed run counts only what this process simulated: 0.024 -> 0.03 s is
