@@ -185,6 +185,23 @@ TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
                 number(s[k], "field_rms_noise"), number(s[k], "flux_rms"), thesisFlux[k], number(s[k], "field_samples"),
                 number(s[k], "field_windows"));
   }
+  // the rise against the jackknife errors: a weighted straight line through the four points
+  double sw = 0, sx = 0, sy = 0;
+  std::vector<double> w;
+  for (size_t k = 0; k < gamma.size(); ++k) {
+    const double e = number(s[k], "field_rms_error");
+    w.push_back(e > 0 ? 1 / (e * e) : 0);
+    sw += w[k], sx += w[k] * gamma[k], sy += w[k] * rms[k];
+  }
+  if (sw > 0) {
+    double sxx = 0, sxy = 0;
+    for (size_t k = 0; k < gamma.size(); ++k) {
+      sxx += w[k] * (gamma[k] - sx / sw) * (gamma[k] - sx / sw);
+      sxy += w[k] * (gamma[k] - sx / sw) * (rms[k] - sy / sw);
+    }
+    std::printf("S6 slope dRMS/dGamma %.4g +- %.2g m/s (thesis table 5.4, Gamma 0.5-2: %.3g m/s)\n", sxy / sxx,
+                1 / std::sqrt(sxx), (thesis[3] - thesis[1]) / 1.5);
+  }
   for (size_t k = 1; k < gamma.size(); ++k) EXPECT_GT(rms[k], rms[k - 1]) << "Gamma " << gamma[k] << " vs " << gamma[k - 1];
 }
 
