@@ -164,8 +164,10 @@ TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
 // sharing the 2 cores (docs/validation.md). The box is 20 cm high: when the gas starts, the
 // bed rises as a plug to 13 cm before it breaks up; under a lid at 10.6 cm (twice the bed height,
 // as in the thesis) the plug stayed pinned there without vibration, held up by the gas at 1.5 u_mf.
-// By hand in this box (session 12): 0.0852 / 0.0967 / 0.0999 / 0.1015 m/s, rising, but each step is
-// below the split-half sampling noise (field_rms_noise 0.015-0.023 m/s), so a rerun may reorder them.
+// By hand in this box (session 12): 0.0852 / 0.0967 / 0.0999 / 0.1015 m/s, rising. The jackknife
+// errors of session 16 (field_rms_error 0.0088 / - / 0.0054 / 0.0043 m/s) resolve the rise from
+// Gamma = 0 only at 1.4-1.7 errors. The steps between the vibrated points are within one error, so
+// a rerun may reorder them.
 TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
   const std::string common =
       "--set 'box.size=[0.053,0.00609,0.2]' --set species[0].count=19500 --set 'gas.cells=[18,1,49]' "
