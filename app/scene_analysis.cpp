@@ -165,7 +165,7 @@ void FieldAnalysis::write(const sim::Model& model, const std::string& dir, JsonO
     summary.add("field_rms_error_groups", jack.groups);
     std::string blocking = "{";
     for (int g : {kJackknifeGroups / 2, kJackknifeGroups, 2 * kJackknifeGroups}) {
-      const sim::JackknifeRms j = sim::jackknifeRms(blocks_, mask, g);
+      const sim::JackknifeRms j = g == kJackknifeGroups ? jack : sim::jackknifeRms(blocks_, mask, g);
       if (j.groups != g) continue;
       char item[64];
       std::snprintf(item, sizeof item, "%s\"%d\": %.6g", blocking.size() > 1 ? ", " : "", g, j.error);
