@@ -122,7 +122,7 @@ TEST(ScenePresetsLong, BronzeRisesInAirNotInVacuumNorBetweenTwoPorousWalls) {
 // sandwich forms by ~10 s (thesis fig. 4.6); the -small size does not get there in 12 s
 // (docs/validation.md). Without friction (mu_pp = mu_pw = 0) at the -small size, 12 s: bronze at
 // the bottom (thesis fig. 4.9), as also at the full bed height in the narrow box and at thesis size
-// (by hand, sessions 15-16: `bottom` at 10.17 s, about 4.5 h, too long to add here).
+// (by hand, sessions 15-16: `bottom` at 10.17 s, about 5 h, too long to add here).
 TEST(ScenePresetsLong, SandwichFormsAndBronzeSinksWithoutParticleFriction) {
   const std::vector<std::string> s =
       runSeries("sandwich", "", "--frames 4",
