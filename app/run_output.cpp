@@ -28,17 +28,6 @@ std::string statsHeader(const sim::Model& model) {
   return h;
 }
 
-}  // namespace
-
-StatsWriter::StatsWriter(const std::string& path, const sim::Model& model) {
-  file_ = std::fopen(path.c_str(), "w");
-  if (!file_) throw std::runtime_error("cannot write " + path);
-  std::fprintf(file_, "%s\n", statsHeader(model).c_str());
-  std::fflush(file_);
-}
-
-namespace {
-
 std::vector<std::string> splitCsv(const std::string& line) {
   std::vector<std::string> cells;
   std::stringstream in(line);
@@ -48,6 +37,13 @@ std::vector<std::string> splitCsv(const std::string& line) {
 }
 
 }  // namespace
+
+StatsWriter::StatsWriter(const std::string& path, const sim::Model& model) {
+  file_ = std::fopen(path.c_str(), "w");
+  if (!file_) throw std::runtime_error("cannot write " + path);
+  std::fprintf(file_, "%s\n", statsHeader(model).c_str());
+  std::fflush(file_);
+}
 
 StatsWriter::StatsWriter(const std::string& path, const sim::Model& model, int keepRows) {
   std::ifstream in(path);
