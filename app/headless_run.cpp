@@ -7,9 +7,11 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "app/checkpoint_file.h"
 #include "app/commands.h"
@@ -17,6 +19,7 @@
 #include "app/run_output.h"
 #include "app/scene_analysis.h"
 #include "app/scene_files.h"
+#include "app/sweep_grid.h"
 #include "sim/analysis/bed_stats.h"
 #include "sim/check.h"
 #include "sim/checkpoint.h"
@@ -54,6 +57,147 @@ extern "C" void onStopSignal(int signal) {
   gStopSignal = signal;
 }
 
+// What one segment of a run (one process) did, for summary.json.
+struct SegmentFacts {
+  std::string status = "completed", diagnosis;
+  bool resumed = false;
+  double resumeTime = 0;       // [s] the checkpoint this segment started from
+  std::string checkpointPath;  // empty: the run keeps no checkpoint
+  int checkpointsWritten = 0;
+  double checkpointSeconds = 0, wallSeconds = 0;
+  int statsRows = 0;
+};
+
+// summary.json of a run at its present state, with its analyses (which also write profile.csv,
+// cycle.csv, velocity_field.csv, trajectory.csv into OUT)
+JsonObject runSummary(const sim::Compiled& compiled, const sim::Workspace& work, const SegmentFacts& facts,
+                      RunAnalysis& analysis, FieldAnalysis& field, ImpactAnalysis& impact, const std::string& out) {
+  const sim::Model& model = compiled.model;
+  const sim::State& state = compiled.state;
+  const sim::Profile& p = work.profile;
+  const double particleSteps = static_cast<double>(p.steps) * state.nParticles;
+  JsonObject summary;
+  summary.add("scene", model.name);
+  summary.add("scene_file", model.sourcePath);
+  summary.add("status", facts.status);
+  if (!facts.diagnosis.empty()) summary.add("diagnosis", facts.diagnosis);
+  std::string notices = "[";
+  for (const std::string& n : compiled.notices) notices += (notices.size() > 1 ? ", " : "") + jsonEscape(n);
+  summary.addRaw("notices", notices + "]");
+  summary.add("particles", state.nParticles);
+  summary.add("simulated_time", state.time);
+  if (facts.resumed) summary.add("resumed_from", facts.resumeTime);
+  if (!facts.checkpointPath.empty()) {
+    summary.add("checkpoint", facts.checkpointPath);
+    summary.add("checkpoints_written", facts.checkpointsWritten);
+    summary.add("checkpoint_seconds", facts.checkpointSeconds);
+  }
+  summary.add("steps", static_cast<long long>(state.step));
+  summary.add("steps_this_segment", static_cast<long long>(p.steps));
+  summary.add("particle_time_step", model.particleTimeStep);
+  summary.add("steps_per_contact", model.stepsPerContact);
+  summary.add("threads", work.nThreads);
+  summary.add("wall_time", facts.wallSeconds);
+  summary.add("particle_steps_per_s", facts.wallSeconds > 0 ? particleSteps / facts.wallSeconds : 0.0);
+  summary.add("neighbor_rebuilds", static_cast<long long>(work.neighbors.builds));
+  summary.add("gas", model.gas.enabled);
+  if (model.gas.enabled) {
+    const sim::GasStats g = sim::gasStats(model, state, work);
+    summary.add("gas_cells", model.gas.nCells());
+    summary.add("gas_steps", static_cast<long long>(p.gasSteps));
+    summary.add("gas_cells_per_s", p.gas > 0 ? static_cast<double>(model.gas.nCells()) * p.gasSteps / p.gas : 0.0);
+    summary.add("gas_mass_change", g.relativeMassChange);
+    summary.add("gas_and_coupling_fraction", p.total > 0 ? (p.gas + p.voidFraction + p.drag) / p.total : 0.0);
+  }
+  summary.add("stats_rows", facts.statsRows);
+  summary.add("final_h_rel", sim::computeBedStats(model, state, false).hRel);
+  if (facts.status != "unstable") {  // an interrupted run writes its analyses so far (a resumed one replaces them)
+    analysis.write(model, state, out, summary);  // profile.csv, cycle.csv
+    field.write(model, out, summary);            // velocity_field.csv, histograms
+  }
+  impact.write(model, out, summary);             // trajectory.csv (also after an instability)
+  std::string profile = "{";
+  const std::pair<const char*, double> stages[] = {
+      {"neighbor_list", p.neighborList}, {"body_forces", p.bodyForces}, {"contacts", p.contacts}, {"walls", p.walls},
+      {"drag", p.drag}, {"integrate", p.integrate}, {"void_fraction", p.voidFraction}, {"gas", p.gas},
+      {"check", p.check}, {"total", p.total}};
+  for (const auto& [name, sec] : stages) profile += std::string(profile.size() > 1 ? ", " : "") + "\"" + name + "\": " + std::to_string(sec);
+  summary.addRaw("profile_seconds", profile + "}");
+  summary.add("vibrobed_version", VIBROBED_VERSION);
+  return summary;
+}
+
+// OUT/checkpoint.bin into the run's state, progress and analyses (`what`: the option, for errors)
+void loadCheckpoint(const std::string& path, std::uint64_t fingerprint, const char* what, int threads, sim::Compiled& compiled,
+                    sim::Workspace& work, RunProgress& run, RunAnalysis& analysis, FieldAnalysis& field,
+                    ImpactAnalysis& impact) {
+  const std::string payload = readCheckpointFile(path, fingerprint, what);
+  sim::ArchiveReader in(payload);
+  in.tag("RUNP");
+  in.pod(run);
+  sim::loadSimulation(in, compiled.model, compiled.state, work, threads);
+  analysis.load(in);
+  field.load(in);
+  impact.load(in);
+  if (!in.atEnd()) throw std::runtime_error(std::string(what) + ": " + path + ": unexpected data after the analyses");
+}
+
+// `run --reanalyse`: the analyses and summary.json of a run from its checkpoint, by this build,
+// without stepping. stats.csv, the frames and the checkpoint are left as they are; the segment's
+// figures (status, wall time, speed, profile) are kept from the run's own summary.json when it
+// is of the checkpoint's time.
+int reanalyseRun(const RunOptions& opt, sim::Compiled& compiled, const std::string& out) {
+  const sim::Model& model = compiled.model;
+  const sim::State& state = compiled.state;
+  if (opt.resume || opt.checkpointEvery > 0)
+    throw std::runtime_error("--reanalyse does not step the run: it cannot be combined with --resume or --checkpoint-every");
+  if (opt.frames.requested() || opt.piv.enabled)
+    throw std::runtime_error("--reanalyse writes no frames or PIV pairs: the run's own are kept");
+  const std::string checkpointPath = out + "/checkpoint.bin";
+  sim::Workspace work;
+  sim::prepareWorkspace(model, compiled.state, work, opt.threads);
+  RunAnalysis analysis(model);
+  FieldAnalysis field(model);
+  ImpactAnalysis impact(model);
+  RunProgress run;
+  loadCheckpoint(checkpointPath, sceneFingerprint(model.sourcePath, opt.sets), "--reanalyse", opt.threads, compiled, work,
+                 run, analysis, field, impact);
+
+  const std::string old = readTextFile(out + "/summary.json");
+  const std::optional<std::string> oldTime = jsonValue(old, "simulated_time");
+  char* end = nullptr;
+  const double summaryTime = oldTime ? std::strtod(oldTime->c_str(), &end) : 0;
+  const bool sameSegment = oldTime && end && *end == '\0' && std::abs(summaryTime - state.time) < 0.5 * model.particleTimeStep;
+  SegmentFacts facts;
+  facts.checkpointPath = checkpointPath;
+  facts.statsRows = run.statsRows;
+  if (sameSegment) {
+    facts.status = jsonValue(old, "status").value_or("completed");
+    facts.diagnosis = jsonValue(old, "diagnosis").value_or("");
+    facts.resumed = jsonValue(old, "resumed_from").has_value();
+  } else if (state.time < model.endTime - 0.5 * model.particleTimeStep) {
+    facts.status = "interrupted";
+    facts.diagnosis = "reanalysed from the checkpoint at t = " + std::to_string(state.time) + " s, before the end time " +
+                      std::to_string(model.endTime) + " s";
+  }
+  if (jsonValue(old, "status").value_or("") == "unstable")
+    throw std::runtime_error("--reanalyse: " + out + "/summary.json says the run went unstable after its checkpoint: the "
+                             "checkpoint's analyses would not be the run's");
+  std::fprintf(stderr, "vibrobed: reanalysing %s at t = %.6g s (step %lld)%s\n", checkpointPath.c_str(), state.time,
+               state.step, sameSegment ? "" : "; no summary.json of that time, so the segment's figures (status, wall time) are not kept");
+  JsonObject summary = runSummary(compiled, work, facts, analysis, field, impact, out);
+  if (sameSegment) {
+    for (const char* key : {"resumed_from", "checkpoints_written", "checkpoint_seconds", "steps_this_segment", "threads",
+                            "wall_time", "particle_steps_per_s", "neighbor_rebuilds", "gas_steps", "gas_cells_per_s",
+                            "gas_and_coupling_fraction", "stats_rows", "profile_seconds", "vibrobed_version"})
+      if (const std::optional<std::string> v = summaryRawValue(old, key)) summary.setRaw(key, *v);
+  }
+  summary.add("reanalysed_by", VIBROBED_VERSION);
+  summary.write(out + "/summary.json");
+  std::fprintf(stderr, "vibrobed: wrote %s/summary.json (stats.csv untouched)\n", out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int runHeadless(const RunOptions& opt) {
@@ -64,6 +208,7 @@ int runHeadless(const RunOptions& opt) {
   sim::State& state = compiled.state;
   const std::string out = opt.out.empty() ? "out/" + std::filesystem::path(opt.scene).stem().string() : opt.out;
   std::filesystem::create_directories(out);
+  if (opt.reanalyse) return reanalyseRun(opt, compiled, out);
 
   const bool checkpointing = opt.checkpointEvery > 0 || opt.resume;
   if (checkpointing && opt.piv.enabled)
@@ -82,15 +227,7 @@ int runHeadless(const RunOptions& opt) {
   run.checkpointEvery = opt.checkpointEvery;
   double resumeTime = 0;  // [s] where this segment started from the checkpoint (--resume)
   if (opt.resume) {
-    const std::string payload = readCheckpointFile(checkpointPath, fingerprint, "--resume");
-    sim::ArchiveReader in(payload);
-    in.tag("RUNP");
-    in.pod(run);
-    sim::loadSimulation(in, model, state, work, opt.threads);
-    analysis.load(in);
-    field.load(in);
-    impact.load(in);
-    if (!in.atEnd()) throw std::runtime_error("--resume: " + checkpointPath + ": unexpected data after the analyses");
+    loadCheckpoint(checkpointPath, fingerprint, "--resume", opt.threads, compiled, work, run, analysis, field, impact);
     if (opt.checkpointEvery > 0) run.checkpointEvery = opt.checkpointEvery;
     resumeTime = state.time;
     if (state.time >= model.endTime - 0.5 * model.particleTimeStep)
@@ -209,56 +346,17 @@ int runHeadless(const RunOptions& opt) {
   if (!frames.finish() && exitCode == 0) exitCode = 1;
   if (frames.framesWritten() > 0 && !frames.framesDir().empty()) std::fprintf(stderr, "vibrobed: %d frames in %s\n", frames.framesWritten(), frames.framesDir().c_str());
 
-  const sim::Profile& p = work.profile;
-  const double particleSteps = static_cast<double>(p.steps) * state.nParticles;
-  JsonObject summary;
-  summary.add("scene", model.name);
-  summary.add("scene_file", model.sourcePath);
-  summary.add("status", status);
-  if (!diagnosis.empty()) summary.add("diagnosis", diagnosis);
-  std::string notices = "[";
-  for (const std::string& n : compiled.notices) notices += (notices.size() > 1 ? ", " : "") + jsonEscape(n);
-  summary.addRaw("notices", notices + "]");
-  summary.add("particles", state.nParticles);
-  summary.add("simulated_time", state.time);
-  if (opt.resume) summary.add("resumed_from", resumeTime);
-  if (checkpointing) {
-    summary.add("checkpoint", checkpointPath);
-    summary.add("checkpoints_written", checkpointsWritten);
-    summary.add("checkpoint_seconds", checkpointSeconds);
-  }
-  summary.add("steps", static_cast<long long>(state.step));
-  summary.add("steps_this_segment", static_cast<long long>(p.steps));
-  summary.add("particle_time_step", model.particleTimeStep);
-  summary.add("steps_per_contact", model.stepsPerContact);
-  summary.add("threads", work.nThreads);
-  summary.add("wall_time", seconds);
-  summary.add("particle_steps_per_s", seconds > 0 ? particleSteps / seconds : 0.0);
-  summary.add("neighbor_rebuilds", static_cast<long long>(work.neighbors.builds));
-  summary.add("gas", model.gas.enabled);
-  if (model.gas.enabled) {
-    const sim::GasStats g = sim::gasStats(model, state, work);
-    summary.add("gas_cells", model.gas.nCells());
-    summary.add("gas_steps", static_cast<long long>(p.gasSteps));
-    summary.add("gas_cells_per_s", p.gas > 0 ? static_cast<double>(model.gas.nCells()) * p.gasSteps / p.gas : 0.0);
-    summary.add("gas_mass_change", g.relativeMassChange);
-    summary.add("gas_and_coupling_fraction", p.total > 0 ? (p.gas + p.voidFraction + p.drag) / p.total : 0.0);
-  }
-  summary.add("stats_rows", stats.rows());
-  summary.add("final_h_rel", sim::computeBedStats(model, state, false).hRel);
-  if (status != "unstable") {  // an interrupted run writes its analyses so far (a resumed one replaces them)
-    analysis.write(model, state, out, summary);  // profile.csv, cycle.csv
-    field.write(model, out, summary);            // velocity_field.csv, histograms
-  }
-  impact.write(model, out, summary);             // trajectory.csv (also after an instability)
-  std::string profile = "{";
-  const std::pair<const char*, double> stages[] = {
-      {"neighbor_list", p.neighborList}, {"body_forces", p.bodyForces}, {"contacts", p.contacts}, {"walls", p.walls},
-      {"drag", p.drag}, {"integrate", p.integrate}, {"void_fraction", p.voidFraction}, {"gas", p.gas},
-      {"check", p.check}, {"total", p.total}};
-  for (const auto& [name, sec] : stages) profile += std::string(profile.size() > 1 ? ", " : "") + "\"" + name + "\": " + std::to_string(sec);
-  summary.addRaw("profile_seconds", profile + "}");
-  summary.add("vibrobed_version", VIBROBED_VERSION);
+  SegmentFacts facts;
+  facts.status = status;
+  facts.diagnosis = diagnosis;
+  facts.resumed = opt.resume;
+  facts.resumeTime = resumeTime;
+  facts.checkpointPath = checkpointing ? checkpointPath : "";
+  facts.checkpointsWritten = checkpointsWritten;
+  facts.checkpointSeconds = checkpointSeconds;
+  facts.wallSeconds = seconds;
+  facts.statsRows = stats.rows();
+  JsonObject summary = runSummary(compiled, work, facts, analysis, field, impact, out);
   summary.write(out + "/summary.json");
   if (exitCode != 0 && !diagnosis.empty()) std::fprintf(stderr, "vibrobed: %s\nvibrobed: files kept in %s\n", diagnosis.c_str(), out.c_str());
   else std::fprintf(stderr, "vibrobed: wrote %s/stats.csv (%d rows) and %s/summary.json\n", out.c_str(), stats.rows(), out.c_str());
@@ -279,6 +377,9 @@ void registerRunCommand(CLI::App& root, int& exitCode) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--resume", opt->resume,
                 "Continue from OUT/checkpoint.bin (same scene and --set; --time may be later, --threads may differ)");
+  cmd->add_flag("--reanalyse", opt->reanalyse,
+                "Rewrite OUT/summary.json and the analysis files from OUT/checkpoint.bin with this build, without "
+                "stepping (same scene and --set); stats.csv and frames stay as they are");
   addFrameOptions(*cmd, opt->frames);
   addPivRunOptions(*cmd, opt->piv);
   cmd->callback([opt, &exitCode]() { exitCode = runHeadless(*opt); });

@@ -17,6 +17,7 @@ struct RunOptions {
   bool quiet = false;                // no progress line
   double checkpointEvery = 0;        // --checkpoint-every [s] simulated; 0 = no checkpoints
   bool resume = false;               // --resume from <out>/checkpoint.bin
+  bool reanalyse = false;            // --reanalyse: summary.json and analyses from <out>/checkpoint.bin
   FrameOptions frames;               // --frames/--fps/--size/--movie/--phase-locked (app/frame_output.h)
   PivRunOptions piv;                 // --piv, --piv-cycles, ... (app/piv_output.h)
 };

@@ -143,6 +143,25 @@ void JsonObject::add(const std::string& key, double value) {
 void JsonObject::add(const std::string& key, long long value) { items_.push_back({key, std::to_string(value)}); }
 void JsonObject::add(const std::string& key, bool value) { items_.push_back({key, value ? "true" : "false"}); }
 void JsonObject::addRaw(const std::string& key, const std::string& json) { items_.push_back({key, json}); }
+void JsonObject::setRaw(const std::string& key, const std::string& json) {
+  for (auto& item : items_)
+    if (item.first == key) {
+      item.second = json;
+      return;
+    }
+  addRaw(key, json);
+}
+
+std::optional<std::string> summaryRawValue(const std::string& json, const std::string& key) {
+  const std::string start = "\n  " + jsonEscape(key) + ": ";
+  const size_t at = json.find(start);
+  if (at == std::string::npos) return std::nullopt;
+  const size_t begin = at + start.size(), end = json.find('\n', begin);
+  if (end == std::string::npos) return std::nullopt;
+  std::string v = json.substr(begin, end - begin);
+  if (!v.empty() && v.back() == ',') v.pop_back();
+  return v;
+}
 
 std::string JsonObject::str() const {
   std::string o = "{\n";

@@ -2,6 +2,7 @@
 // summary.json (written atomically at the end, also after an instability).
 #pragma once
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,7 @@ class JsonObject {
   void add(const std::string& key, int value) { add(key, static_cast<long long>(value)); }
   void add(const std::string& key, bool value);
   void addRaw(const std::string& key, const std::string& json);  // value already JSON
+  void setRaw(const std::string& key, const std::string& json);  // replaces the key's value, or adds it
   std::string str() const;
   void write(const std::string& path) const;
 
@@ -48,6 +50,9 @@ class JsonObject {
 };
 
 std::string jsonEscape(const std::string& s);
+// The value of KEY, as JSON text, in a summary.json as JsonObject writes it (one key per line), or
+// nullopt.
+std::optional<std::string> summaryRawValue(const std::string& json, const std::string& key);
 void writeFileAtomically(const std::string& path, const std::string& text);
 
 }  // namespace vibrobed::app

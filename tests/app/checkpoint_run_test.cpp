@@ -2,7 +2,7 @@
 // one stopped by SIGTERM) writes the same stats.csv and cycle.csv as the run that never stopped;
 // missing, truncated, corrupt and other-scene checkpoints are refused with a clear error, while a
 // comment added to the scene file does not stop a resume; a stats.csv from an earlier build gets
-// the columns added since.
+// the columns added since; `--reanalyse` rewrites the analyses of a finished run from its checkpoint.
 #include <gtest/gtest.h>
 
 #include "support/beds.h"
@@ -329,4 +329,67 @@ TEST(CheckpointRun, RefusesCheckpointsThatDoNotFit) {
   std::printf("with --piv: %s", r.output.c_str());
   EXPECT_NE(r.exitCode, 0);
   EXPECT_NE(r.output.find("--piv cannot be combined"), std::string::npos);
+}
+
+// `--reanalyse` rewrites summary.json and the analysis files from the checkpoint without stepping:
+// for a finished run they come out as the run wrote them (plus `reanalysed_by`), the segment's
+// figures kept from its summary; stats.csv and the checkpoint are not touched. It refuses to step
+// or draw, a run without a checkpoint, and a run that went unstable after its checkpoint.
+TEST(CheckpointRun, ReanalyseRewritesTheAnalysesFromTheCheckpoint) {
+  const fs::path out = kDir / "reanalyse";
+  fs::remove_all(out);
+  Result r = runBinary(runArgs(out) + " --threads 1 --checkpoint-every 0.004");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string summary = readFile(out / "summary.json"), stats = readFile(out / "stats.csv"),
+                    checkpoint = readFile(out / "checkpoint.bin");
+  std::vector<std::pair<std::string, std::string>> analyses;  // the files the analyses write
+  for (const char* f : {"profile.csv", "cycle.csv"}) analyses.push_back({f, readFile(out / f)});
+  for (const auto& [f, text] : analyses) ASSERT_GT(countRows(text), 0) << f;
+  // as if an earlier build had run it: no analysis files, a summary without the classification
+  for (const auto& a : analyses) fs::remove(out / a.first);
+  const size_t at = summary.find("\n  \"classification\": ");
+  ASSERT_NE(at, std::string::npos) << summary;
+  std::ofstream(out / "summary.json") << summary.substr(0, at + 1) + summary.substr(summary.find('\n', at + 1) + 1);
+
+  r = runBinary(runArgs(out) + " --threads 2 --reanalyse");
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.exitCode, 0);
+  std::string again = readFile(out / "summary.json");
+  const size_t mark = again.find(",\n  \"reanalysed_by\": ");
+  ASSERT_NE(mark, std::string::npos) << again;
+  again.erase(mark, again.find('\n', mark + 2) - mark);
+  std::printf("summary.json: %zu bytes, %s the run's own without reanalysed_by\n", again.size(),
+              again == summary ? "identical to" : "DIFFERENT from");
+  EXPECT_EQ(again, summary);
+  for (const auto& [f, text] : analyses) {
+    std::printf("%s: %d rows, %s\n", f.c_str(), countRows(readFile(out / f)), readFile(out / f) == text ? "identical" : "DIFFERENT");
+    EXPECT_EQ(readFile(out / f), text) << f;
+  }
+  EXPECT_EQ(readFile(out / "stats.csv"), stats);
+  EXPECT_EQ(readFile(out / "checkpoint.bin"), checkpoint);
+
+  // without the run's summary the segment's figures are unknown; the status follows the time
+  fs::remove(out / "summary.json");
+  r = runBinary(runArgs(out) + " --reanalyse");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("not kept"), std::string::npos) << r.output;
+  const std::string bare = readFile(out / "summary.json");
+  EXPECT_NE(bare.find("\"status\": \"completed\""), std::string::npos) << bare;
+  EXPECT_NE(bare.find("\"classification\": "), std::string::npos) << bare;
+
+  for (const char* extra : {" --resume", " --checkpoint-every 0.01", " --frames 2"}) {
+    r = runBinary(runArgs(out) + " --reanalyse" + extra);
+    std::printf("--reanalyse%s: %s", extra, r.output.c_str());
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.output.find("--reanalyse"), std::string::npos);
+  }
+  std::ofstream(out / "summary.json") << "{\n  \"status\": \"unstable\",\n  \"simulated_time\": 0.0291\n}\n";
+  r = runBinary(runArgs(out) + " --reanalyse");
+  std::printf("unstable: %s", r.output.c_str());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("unstable"), std::string::npos);
+  r = runBinary(runArgs(kDir / "reanalyse_none") + " --reanalyse");
+  std::printf("no checkpoint: %s", r.output.c_str());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("no checkpoint"), std::string::npos);
 }

@@ -1,5 +1,6 @@
 // The S5-S7 test presets (assets/scenes/*-small.toml, thesis ch. 3, 5, 6) through the built binary:
-// each loads and runs as it is, and `vibrobed run` writes its analysis (app/scene_analysis.cpp).
+// each loads and runs as it is, and `vibrobed run` writes its analysis (app/scene_analysis.cpp),
+// which `run --reanalyse` writes again from the run's checkpoint.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -53,6 +55,34 @@ int csvRows(const fs::path& p) {
 
 fs::path outDir(const std::string& name) { return fs::temp_directory_path() / ("vibrobed_presets_" + std::to_string(::getpid())) / name; }
 
+// `run PRESET --reanalyse` on OUT, a run of PRESET with checkpoints: summary.json (but for
+// reanalysed_by) and the analysis FILES come out as the run wrote them (app/headless_run.cpp)
+void expectReanalysisMatchesTheRun(const std::string& preset, const fs::path& out, const std::vector<std::string>& files) {
+  const std::string summary = readFile(out / "summary.json");
+  std::vector<std::string> texts;
+  for (const std::string& f : files) {
+    texts.push_back(readFile(out / f));
+    fs::remove(out / f);
+  }
+  const std::string log = out.string() + ".reanalyse.log";
+  const int status = std::system((std::string(VIBROBED_BINARY) + " run " + preset + " --quiet --threads 1 --out " + out.string() +
+                                  " --reanalyse > " + log + " 2>&1").c_str());
+  ASSERT_EQ(WEXITSTATUS(status), 0) << readFile(log);
+  std::string again = readFile(out / "summary.json");
+  const size_t mark = again.find(",\n  \"reanalysed_by\": ");
+  ASSERT_NE(mark, std::string::npos) << again;
+  again.erase(mark, again.find('\n', mark + 2) - mark);
+  std::printf("%s --reanalyse: summary.json %s", preset.c_str(), again == summary ? "identical" : "DIFFERENT");
+  EXPECT_EQ(again, summary);
+  for (size_t k = 0; k < files.size(); ++k) {
+    const std::string text = readFile(out / files[k]);
+    std::printf(", %s %s", files[k].c_str(), text == texts[k] && !text.empty() ? "identical" : "DIFFERENT");
+    EXPECT_FALSE(text.empty()) << files[k];
+    EXPECT_EQ(text, texts[k]) << files[k];
+  }
+  std::printf("\n");
+}
+
 TEST(ScenePresets, ConvectionSmallGivesAConvectionStrength) {
   const fs::path out = outDir("convection");
   fs::create_directories(out.parent_path());
@@ -73,7 +103,7 @@ TEST(ScenePresets, ConvectionSmallGivesAConvectionStrength) {
 TEST(ScenePresets, GasVibroSmallGivesAnRms) {
   const fs::path out = outDir("gas-vibro");
   fs::create_directories(out.parent_path());
-  const std::string s = runPreset("gas-vibro-small", out);
+  const std::string s = runPreset("gas-vibro-small", out, "--checkpoint-every 1");
   ASSERT_NE(s.find("\"status\": \"completed\""), std::string::npos) << s;
   const double rms = number(s, "field_rms"), flux = number(s, "flux_rms");
   const double noise = number(s, "field_rms_noise");
@@ -88,12 +118,13 @@ TEST(ScenePresets, GasVibroSmallGivesAnRms) {
   EXPECT_LT(flux, rms);  // the flux is eps_s v (table 5.3 < table 5.4)
   EXPECT_GE(number(s, "field_samples"), 9);
   EXPECT_GT(csvRows(out / "flux_field.csv"), 4);
+  expectReanalysisMatchesTheRun("gas-vibro-small", out, {"velocity_field.csv", "flux_field.csv", "profile.csv"});
 }
 
 TEST(ScenePresets, ImpactSmallReportsATrajectory) {
   const fs::path out = outDir("impact");
   fs::create_directories(out.parent_path());
-  const std::string s = runPreset("impact-small", out);
+  const std::string s = runPreset("impact-small", out, "--checkpoint-every 1");
   ASSERT_NE(s.find("\"status\": \"completed\""), std::string::npos) << s;
   const int rows = csvRows(out / "trajectory.csv");
   std::printf("impact-small: %d trajectory rows, impact speed %.4g m/s, bed surface %.4g m, void up to %.4g m deep, z_c %.4g m, t_c %.4g s\n",
@@ -114,6 +145,7 @@ TEST(ScenePresets, ImpactSmallReportsATrajectory) {
   ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf,%lf,%lf,%lf", &t, &x, &z, &vx, &vz), 5);
   EXPECT_LT(z, number(s, "bed_surface"));
   EXPECT_GT(vz, -2.0);
+  expectReanalysisMatchesTheRun("impact-small", out, {"trajectory.csv"});
 }
 
 }  // namespace
