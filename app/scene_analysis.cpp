@@ -132,6 +132,12 @@ void FieldAnalysis::write(const sim::Model& model, const std::string& dir, JsonO
   summary.add("convection_vz_p10", hz.p10);
   summary.add("convection_vz_p90", hz.p90);
   summary.add("convection_strength", hz.p90 - hz.p10);  // table 3.1: the 10-90 % range of v_z
+  // its error: a percentile range, so the delete-half jackknife over the same groups
+  const sim::SubsampleError rangeError = sim::deleteHalfJackknife(blocks_, mask, kJackknifeGroups, sim::vzRange);
+  if (rangeError.groups == kJackknifeGroups)
+    summary.add("convection_strength_error", rangeError.error);
+  else
+    summary.addRaw("convection_strength_error", "null");
   summary.add("field_rms", sim::spatialRms(v.vx, v.vz, &mask));  // eq. 5.2
   summary.add("flux_rms", sim::spatialRms(f.vx, f.vz, &mask));
   // split halves: the two half-time averages differ by twice the sampling noise of the whole one
@@ -176,12 +182,14 @@ void FieldAnalysis::write(const sim::Model& model, const std::string& dir, JsonO
     summary.addRaw("field_rms_error", "null");
     summary.addRaw("field_rms_debiased", "null");
   }
-  char noiseText[64] = "", errorText[96] = "";
+  char noiseText[64] = "", errorText[96] = "", rangeText[48] = "";
+  if (rangeError.groups == kJackknifeGroups) std::snprintf(rangeText, sizeof rangeText, " +- %.2g", rangeError.error);
   if (noise >= 0) std::snprintf(noiseText, sizeof noiseText, " (sampling noise %.2g m/s per window)", noise);
   if (jack.groups == kJackknifeGroups)
     std::snprintf(errorText, sizeof errorText, ", +- %.2g m/s (debiased %.4g m/s)", jack.error, jack.debiased);
-  std::fprintf(stderr, "vibrobed: velocity field over %d samples, %d windows: v_z 10-90 %% range %.4g m/s, RMS %.4g m/s%s%s\n",
-               velocity_.fields(), windows, hz.p90 - hz.p10, sim::spatialRms(v.vx, v.vz, &mask), errorText, noiseText);
+  std::fprintf(stderr, "vibrobed: velocity field over %d samples, %d windows: v_z 10-90 %% range %.4g%s m/s, RMS %.4g m/s%s%s\n",
+               velocity_.fields(), windows, hz.p90 - hz.p10, rangeText, sim::spatialRms(v.vx, v.vz, &mask), errorText,
+               noiseText);
 }
 
 ImpactAnalysis::ImpactAnalysis(const sim::Model& model) {

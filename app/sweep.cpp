@@ -181,7 +181,7 @@ int collect(const Sweep& sw) {
   std::string csv = "point";
   for (const SweepAxis& a : sw.axes) csv += "," + a.name;
   // what each run measured, empty where its scene has no such analysis (docs/scenes.md)
-  const char* measured[] = {"segregation_intensity", "convection_strength", "field_rms", "field_rms_error", "z_c"};
+  const char* measured[] = {"segregation_intensity", "convection_strength", "convection_strength_error", "field_rms", "field_rms_error", "z_c"};
   csv += ",classification,final_h_rel";
   for (const char* key : measured) csv += std::string(",") + key;
   csv += ",status,wall_time\n";

@@ -118,6 +118,18 @@ VelocityGrid visibleField(const ParticleSnapshot& a, const ParticleSnapshot& b, 
   return g;
 }
 
+// the used blocks merged into g equal runs of neighbouring blocks (block i of n to group i g / n)
+std::vector<FieldAverage> mergeIntoGroups(const std::vector<FieldAverage>& blocks, int groups) {
+  std::vector<const FieldAverage*> used;
+  for (const FieldAverage& b : blocks)
+    if (b.fields() > 0) used.push_back(&b);
+  const int g = std::min<int>(groups, int(used.size()));
+  if (g < 2) return {};
+  std::vector<FieldAverage> group(g);
+  for (size_t i = 0; i < used.size(); ++i) group[i * g / used.size()].merge(*used[i]);
+  return group;
+}
+
 }  // namespace
 
 VelocityGrid particleField(const Model& model, const ParticleSnapshot& a, const ParticleSnapshot& b,
@@ -261,13 +273,9 @@ double splitHalfNoise(const VelocityGrid& a, const VelocityGrid& b, const std::v
 
 JackknifeRms jackknifeRms(const std::vector<FieldAverage>& blocks, const std::vector<uint8_t>& mask, int groups) {
   JackknifeRms r;
-  std::vector<const FieldAverage*> used;
-  for (const FieldAverage& b : blocks)
-    if (b.fields() > 0) used.push_back(&b);
-  const int g = std::min<int>(groups, int(used.size()));
+  const std::vector<FieldAverage> group = mergeIntoGroups(blocks, groups);
+  const int g = int(group.size());
   if (g < 2) return r;
-  std::vector<FieldAverage> group(g);  // block i of n goes to group i g / n: equal runs of blocks
-  for (size_t i = 0; i < used.size(); ++i) group[i * g / used.size()].merge(*used[i]);
   FieldAverage all;
   for (const FieldAverage& x : group) all.merge(x);
   std::vector<VelocityGrid> without(g);
@@ -300,6 +308,55 @@ JackknifeRms jackknifeRms(const std::vector<FieldAverage>& blocks, const std::ve
   r.windows = windows;
   return r;
 }
+
+SubsampleError deleteHalfJackknife(const std::vector<FieldAverage>& blocks, const std::vector<uint8_t>& mask, int groups,
+                                   FieldStatistic statistic) {
+  SubsampleError r;
+  const std::vector<FieldAverage> group = mergeIntoGroups(blocks, std::min(groups, 16) / 2 * 2);
+  const int g = int(group.size()) / 2 * 2, d = g / 2;
+  if (g < 2) return r;
+  FieldAverage all;
+  std::vector<VelocityGrid> means;
+  for (int i = 0; i < g; ++i) {
+    all.merge(group[i]);
+    means.push_back(group[i].mean());
+  }
+  const VelocityGrid whole = all.mean();
+  if (mask.size() != whole.size()) throw std::invalid_argument("deleteHalfJackknife: mask on a different grid");
+  std::vector<uint8_t> common = mask;
+  int windows = 0;
+  for (size_t k = 0; k < common.size(); ++k) {
+    bool ok = common[k] && whole.valid[k];
+    for (const VelocityGrid& m : means) ok = ok && m.valid[k];
+    windows += common[k] = ok;
+  }
+  if (windows == 0) return r;
+  std::vector<double> stats;
+  for (unsigned kept = 0; kept < (1u << g); ++kept) {  // every half: the groups whose bit is set
+    if (__builtin_popcount(kept) != g - d) continue;
+    FieldAverage half;
+    for (int i = 0; i < g; ++i)
+      if (kept >> i & 1u) half.merge(group[i]);
+    stats.push_back(statistic(half.mean(), common));
+  }
+  double mean = 0, spread = 0;
+  for (double x : stats) mean += x;
+  mean /= double(stats.size());
+  for (double x : stats) spread += (x - mean) * (x - mean);
+  r.value = statistic(whole, common);
+  r.error = std::sqrt(double(g - d) / (double(d) * double(stats.size())) * spread);
+  r.groups = g;
+  r.subsamples = int(stats.size());
+  r.windows = windows;
+  return r;
+}
+
+double vzRange(const VelocityGrid& field, const std::vector<uint8_t>& mask) {
+  const CumulativeHistogram h = cumulativeHistogram(field.vz, 1, &mask);
+  return h.p90 - h.p10;
+}
+
+double fieldRms(const VelocityGrid& field, const std::vector<uint8_t>& mask) { return spatialRms(field.vx, field.vz, &mask); }
 
 std::vector<uint8_t> interiorMask(const VelocityGrid& field, const std::vector<double>& particlesPerWindow,
                                   const Model& model, double margin, int clearanceRows, double fill,

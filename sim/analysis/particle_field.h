@@ -112,6 +112,25 @@ struct JackknifeRms {
 };
 JackknifeRms jackknifeRms(const std::vector<FieldAverage>& blocks, const std::vector<uint8_t>& mask, int groups);
 
+// The sampling error of any statistic of such a time average, percentiles included (where the
+// delete-one jackknife is inconsistent), by the delete-d jackknife with d = G/2 (Shao & Wu 1989):
+// the statistic of every average of half of the `groups` groups, on the windows of mask valid in
+// every group; error^2 = (G - d) / (d C(G, d)) sum_s (stat_s - mean stat)^2. Each half holds as
+// many groups as the next, so the noise each statistic carries is the same in all of them (a
+// bootstrap with replacement varies it with the repeats it draws, and reads high by that).
+// groups is rounded down to an even number, at most 16; all -1 (groups 0) with fewer than two
+// blocks or no window left.
+struct SubsampleError {
+  double value = -1, error = -1;  // the statistic of the whole average on those windows, its error
+  int groups = 0, subsamples = 0, windows = 0;
+};
+using FieldStatistic = double (*)(const VelocityGrid& field, const std::vector<uint8_t>& mask);
+SubsampleError deleteHalfJackknife(const std::vector<FieldAverage>& blocks, const std::vector<uint8_t>& mask, int groups,
+                                   FieldStatistic statistic);
+// statistics for it: the 10-90 % range of v_z (table 3.1) and the RMS of eq. 5.2
+double vzRange(const VelocityGrid& field, const std::vector<uint8_t>& mask);
+double fieldRms(const VelocityGrid& field, const std::vector<uint8_t>& mask);
+
 // Windows of the bed interior (thesis §3.4.1: PIV fails near the walls and at the expanding top):
 // centre at least `margin` [m] from the side walls x = 0 and x = L_x and from the plate z = 0
 // (z = zPlate in the lab frame), and this window and the one

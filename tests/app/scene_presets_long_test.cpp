@@ -152,9 +152,10 @@ TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
   std::vector<double> strength;
   for (size_t k = 0; k < f.size(); ++k) {
     strength.push_back(number(s[k], "convection_strength"));
-    std::printf("S5 %g Hz, Gamma 9.1: v_z 10 %% %.4g, 90 %% %.4g m/s, range %.4g m/s (thesis table 3.1: %.3g m/s), %g fields, %g windows\n",
-                f[k], number(s[k], "convection_vz_p10"), number(s[k], "convection_vz_p90"), strength[k], thesis[k],
-                number(s[k], "field_samples"), number(s[k], "field_windows"));
+    std::printf("S5 %g Hz, Gamma 9.1: v_z 10 %% %.4g, 90 %% %.4g m/s, range %.4g +- %.2g m/s (thesis table 3.1: %.3g m/s), "
+                "%g fields, %g windows\n",
+                f[k], number(s[k], "convection_vz_p10"), number(s[k], "convection_vz_p90"), strength[k],
+                number(s[k], "convection_strength_error"), thesis[k], number(s[k], "field_samples"), number(s[k], "field_windows"));
   }
   for (size_t k = 1; k < f.size(); ++k) EXPECT_LT(strength[k], strength[k - 1]) << f[k] << " Hz vs " << f[k - 1] << " Hz";
 }

@@ -91,8 +91,12 @@ TEST(ScenePresets, ConvectionSmallGivesAConvectionStrength) {
   const double strength = number(s, "convection_strength"), p10 = number(s, "convection_vz_p10"), p90 = number(s, "convection_vz_p90");
   std::printf("convection-small: %g phase-locked fields, v_z 10 %% %.4g m/s, 90 %% %.4g m/s, strength %.4g m/s over %g windows\n",
               number(s, "field_samples"), p10, p90, strength, number(s, "field_windows"));
+  const double error = number(s, "convection_strength_error");
+  std::printf("convection-small: strength error (delete-half jackknife over 8 groups) %.3g m/s\n", error);
   EXPECT_TRUE(std::isfinite(strength));
   EXPECT_GT(strength, 0.0);
+  EXPECT_GT(error, 0.0);
+  EXPECT_LT(error, strength);
   EXPECT_LT(strength, 1.0);  // a bed at Gamma = 9.1 does not convect at metres per second
   EXPECT_GE(number(s, "field_samples"), 8);
   EXPECT_GT(number(s, "field_windows"), 4);

@@ -139,7 +139,7 @@ TEST(Sweep, FourPointsMakeResultsAndDiagram) {
   ASSERT_EQ(r.exitCode, 0);
   const std::string csv = readTextFile((out / "results.csv").string());
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "point,frequency,gamma,classification,final_h_rel,segregation_intensity,"
-                                           "convection_strength,field_rms,field_rms_error,z_c,status,wall_time");
+                                           "convection_strength,convection_strength_error,field_rms,field_rms_error,z_c,status,wall_time");
   EXPECT_EQ(lines(csv), 5);
   EXPECT_NE(csv.find("\n3,60,3,"), std::string::npos);
   EXPECT_EQ(csv.find("failed"), std::string::npos);
@@ -154,7 +154,7 @@ TEST(Sweep, FourPointsMakeResultsAndDiagram) {
   const size_t row = csv.find("\n3,60,3,") + 1;
   EXPECT_EQ(csv.substr(row, csv.find('\n', row) - row),
             "3,60,3," + jsonValue(summary, "classification").value() + "," + jsonValue(summary, "final_h_rel").value() +
-                "," + jsonValue(summary, "segregation_intensity").value() + ",,,,,completed," +
+                "," + jsonValue(summary, "segregation_intensity").value() + ",,,,,,completed," +
                 jsonValue(summary, "wall_time").value());
   const sim::GreyImage png = render::readGreyImage((out / "phase_diagram.png").string());
   EXPECT_EQ(png.width, 800);

@@ -275,5 +275,54 @@ TEST(ParticleFieldTest, JackknifeErrorOfTheRmsIsItsScatterAndRemovesTheNoiseBias
   EXPECT_EQ(jackknifeRms(noisyBlocks(grid, m, ux, uz, 0.1, 64, 1, rng), std::vector<uint8_t>(grid.size(), 0), 8).error, -1.0);
 }
 
+// The delete-half jackknife over the same kind of 300 realizations: its error of the 10-90 % range
+// of v_z (a percentile statistic, table 3.1) is the scatter of that range between realizations, and
+// its error of the RMS is the analytic one above, for independent samples and samples correlated
+// over 4 in a row.
+TEST(ParticleFieldTest, DeleteHalfJackknifeErrorOfTheVzRangeIsItsScatter) {
+  const PivField grid = pivWindowGrid(128, 128, PivOptions{});
+  const PixelMapping m{1000, 0, 0.128, 128, 128};
+  std::vector<double> ux(grid.size()), uz(grid.size());
+  double trueSquare = 0;
+  for (size_t k = 0; k < grid.size(); ++k) {
+    ux[k] = 0.1 * std::sin(0.3 * double(k));
+    uz[k] = 0.05 * std::cos(0.7 * double(k));
+    trueSquare += ux[k] * ux[k] + uz[k] * uz[k];
+  }
+  const double W = double(grid.size()), trueRms = std::sqrt(trueSquare / W);
+  const std::vector<uint8_t> mask(grid.size(), 1);
+  for (int hold : {1, 4}) {
+    const double sigma = 0.1, samples = 200, s2 = sigma * sigma / (samples / hold);
+    const double analytic = std::sqrt(4 * s2 * (trueSquare + W * 2 * s2)) / W / (2 * trueRms);
+    std::mt19937 rng(21 + hold);
+    const int realizations = 300;
+    double sumRange = 0, sumRange2 = 0, sumRangeError = 0, sumRmsError = 0;
+    for (int r = 0; r < realizations; ++r) {
+      const std::vector<FieldAverage> blocks = noisyBlocks(grid, m, ux, uz, sigma, int(samples), hold, rng);
+      const SubsampleError range = deleteHalfJackknife(blocks, mask, 8, vzRange);
+      const SubsampleError rms = deleteHalfJackknife(blocks, mask, 8, fieldRms);
+      ASSERT_EQ(range.groups, 8);
+      ASSERT_EQ(range.subsamples, 70);  // C(8, 4)
+      ASSERT_EQ(range.windows, int(grid.size()));
+      sumRange += range.value;
+      sumRange2 += range.value * range.value;
+      sumRangeError += range.error;
+      sumRmsError += rms.error;
+    }
+    const double meanRange = sumRange / realizations;
+    const double scatter = std::sqrt(sumRange2 / realizations - meanRange * meanRange);
+    const double rangeError = sumRangeError / realizations, rmsError = sumRmsError / realizations;
+    std::printf("hold %d: v_z range %.5f m/s, delete-half jackknife error %.3e, scatter %.3e (ratio %.3f); RMS error "
+                "%.3e, analytic %.3e (ratio %.3f)\n",
+                hold, meanRange, rangeError, scatter, rangeError / scatter, rmsError, analytic, rmsError / analytic);
+    EXPECT_NEAR(rangeError, scatter, 0.15 * scatter);
+    EXPECT_NEAR(rmsError, analytic, 0.1 * analytic);
+  }
+  std::mt19937 rng(3);
+  EXPECT_EQ(deleteHalfJackknife(noisyBlocks(grid, m, ux, uz, 0.1, 8, 1, rng), mask, 8, vzRange).groups, 0);
+  EXPECT_EQ(deleteHalfJackknife(noisyBlocks(grid, m, ux, uz, 0.1, 64, 1, rng), std::vector<uint8_t>(grid.size(), 0), 8,
+                                vzRange).error, -1.0);
+}
+
 }  // namespace
 }  // namespace vibrobed::sim
