@@ -130,6 +130,19 @@ std::vector<FieldAverage> mergeIntoGroups(const std::vector<FieldAverage>& block
   return group;
 }
 
+// mask narrowed to the windows valid in the whole average and in every part; returns their number
+int keepWindowsValidInAll(std::vector<uint8_t>& mask, const VelocityGrid& whole, const std::vector<VelocityGrid>& parts,
+                          const char* what) {
+  if (mask.size() != whole.size()) throw std::invalid_argument(std::string(what) + ": mask on a different grid");
+  int windows = 0;
+  for (size_t k = 0; k < mask.size(); ++k) {
+    bool ok = mask[k] && whole.valid[k];
+    for (const VelocityGrid& p : parts) ok = ok && p.valid[k];
+    windows += mask[k] = ok;
+  }
+  return windows;
+}
+
 }  // namespace
 
 VelocityGrid particleField(const Model& model, const ParticleSnapshot& a, const ParticleSnapshot& b,
@@ -286,14 +299,8 @@ JackknifeRms jackknifeRms(const std::vector<FieldAverage>& blocks, const std::ve
     without[i] = rest.mean();
   }
   const VelocityGrid whole = all.mean();
-  if (mask.size() != whole.size()) throw std::invalid_argument("jackknifeRms: mask on a different grid");
   std::vector<uint8_t> common = mask;
-  int windows = 0;
-  for (size_t k = 0; k < common.size(); ++k) {
-    bool ok = common[k] && whole.valid[k];
-    for (const VelocityGrid& w : without) ok = ok && w.valid[k];
-    windows += common[k] = ok;
-  }
+  const int windows = keepWindowsValidInAll(common, whole, without, "jackknifeRms");
   if (windows == 0) return r;
   std::vector<double> partial(g);
   double mean = 0;
@@ -312,24 +319,19 @@ JackknifeRms jackknifeRms(const std::vector<FieldAverage>& blocks, const std::ve
 SubsampleError deleteHalfJackknife(const std::vector<FieldAverage>& blocks, const std::vector<uint8_t>& mask, int groups,
                                    FieldStatistic statistic) {
   SubsampleError r;
-  const std::vector<FieldAverage> group = mergeIntoGroups(blocks, std::min(groups, 16) / 2 * 2);
-  const int g = int(group.size()) / 2 * 2, d = g / 2;
+  std::vector<FieldAverage> group = mergeIntoGroups(blocks, std::min(groups, 16) / 2 * 2);
+  if (group.size() % 2 == 1) group = mergeIntoGroups(blocks, int(group.size()) - 1);  // fewer blocks than groups
+  const int g = int(group.size()), d = g / 2;
   if (g < 2) return r;
   FieldAverage all;
   std::vector<VelocityGrid> means;
-  for (int i = 0; i < g; ++i) {
-    all.merge(group[i]);
-    means.push_back(group[i].mean());
+  for (const FieldAverage& x : group) {
+    all.merge(x);
+    means.push_back(x.mean());
   }
   const VelocityGrid whole = all.mean();
-  if (mask.size() != whole.size()) throw std::invalid_argument("deleteHalfJackknife: mask on a different grid");
   std::vector<uint8_t> common = mask;
-  int windows = 0;
-  for (size_t k = 0; k < common.size(); ++k) {
-    bool ok = common[k] && whole.valid[k];
-    for (const VelocityGrid& m : means) ok = ok && m.valid[k];
-    windows += common[k] = ok;
-  }
+  const int windows = keepWindowsValidInAll(common, whole, means, "deleteHalfJackknife");
   if (windows == 0) return r;
   std::vector<double> stats;
   for (unsigned kept = 0; kept < (1u << g); ++kept) {  // every half: the groups whose bit is set

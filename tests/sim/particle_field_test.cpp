@@ -224,34 +224,53 @@ std::vector<FieldAverage> noisyBlocks(const PivField& grid, const PixelMapping& 
   return blocks;
 }
 
-// Over 300 realizations of 200 noisy samples of a fixed field, the jackknife error of the RMS is
-// the scatter of the RMS between realizations and the analytic one: with s^2 = sigma^2 / (samples /
-// hold) per component of the mean, var(RMS^2) = 4 s^2 sum_w (|u_w|^2 + s^2) / W^2 and
-// SE(RMS) = sqrt(var(RMS^2)) / (2 RMS). The RMS is biased up by about s^2 / RMS; the debiased one
+// The fixed field of the error tests, on the window grid of a 128 px image at 1 px per mm, seen
+// through noise of sigma per component in `samples` samples held for `hold` in a row: with
+// s^2 = sigma^2 / (samples / hold) per component of the mean, var(RMS^2) = 4 s^2 sum_w (|u_w|^2 +
+// s^2) / W^2 and SE(RMS) = sqrt(var(RMS^2)) / (2 RMS).
+struct KnownField {
+  static constexpr double sigma = 0.1;
+  static constexpr int samples = 200;
+  PivField grid = pivWindowGrid(128, 128, PivOptions{});
+  PixelMapping mapping{1000, 0, 0.128, 128, 128};
+  std::vector<double> ux, uz;
+  double trueSquare = 0, trueRms = 0;  // sum over the windows of |u|^2; the RMS of eq. 5.2
+  std::vector<uint8_t> all;            // every window
+  KnownField() : ux(grid.size()), uz(grid.size()), all(grid.size(), 1) {
+    for (size_t k = 0; k < grid.size(); ++k) {
+      ux[k] = 0.1 * std::sin(0.3 * double(k));
+      uz[k] = 0.05 * std::cos(0.7 * double(k));
+      trueSquare += ux[k] * ux[k] + uz[k] * uz[k];
+    }
+    trueRms = std::sqrt(trueSquare / double(grid.size()));
+  }
+  double meanNoise2(int hold) const { return sigma * sigma / (double(samples) / hold); }  // s^2
+  double analyticRmsError(int hold) const {
+    const double W = double(grid.size()), s2 = meanNoise2(hold);
+    return std::sqrt(4 * s2 * (trueSquare + W * 2 * s2)) / W / (2 * trueRms);
+  }
+  std::vector<FieldAverage> noisy(int hold, std::mt19937& rng, int n = samples) const {
+    return noisyBlocks(grid, mapping, ux, uz, sigma, n, hold, rng);
+  }
+};
+
+// Over 300 realizations of 200 noisy samples of the known field, the jackknife error of the RMS is
+// the scatter of the RMS between realizations and the analytic one. The RMS is biased up by about s^2 / RMS; the debiased one
 // is not. Independent samples and samples correlated over 4 in a row.
 TEST(ParticleFieldTest, JackknifeErrorOfTheRmsIsItsScatterAndRemovesTheNoiseBias) {
-  const PivField grid = pivWindowGrid(128, 128, PivOptions{});
-  const PixelMapping m{1000, 0, 0.128, 128, 128};
-  std::vector<double> ux(grid.size()), uz(grid.size());
-  double trueSquare = 0;
-  for (size_t k = 0; k < grid.size(); ++k) {
-    ux[k] = 0.1 * std::sin(0.3 * double(k));
-    uz[k] = 0.05 * std::cos(0.7 * double(k));
-    trueSquare += ux[k] * ux[k] + uz[k] * uz[k];
-  }
-  const double W = double(grid.size()), trueRms = std::sqrt(trueSquare / W);
-  const std::vector<uint8_t> mask(grid.size(), 1);
+  const KnownField known;
+  const double trueRms = known.trueRms;
+  const std::vector<uint8_t>& mask = known.all;
   for (int hold : {1, 4}) {
-    const double sigma = 0.1, samples = 200, s2 = sigma * sigma / (samples / hold);
-    const double analytic = std::sqrt(4 * s2 * (trueSquare + W * 2 * s2)) / W / (2 * trueRms);
-    const double bias = std::sqrt(trueRms * trueRms + 2 * s2) - trueRms;
+    const double analytic = known.analyticRmsError(hold);
+    const double bias = std::sqrt(trueRms * trueRms + 2 * known.meanNoise2(hold)) - trueRms;
     std::mt19937 rng(11 + hold);
     const int realizations = 300;
     double sumRms = 0, sumRms2 = 0, sumError = 0, sumDebiased = 0;
     for (int r = 0; r < realizations; ++r) {
-      const JackknifeRms j = jackknifeRms(noisyBlocks(grid, m, ux, uz, sigma, int(samples), hold, rng), mask, 8);
+      const JackknifeRms j = jackknifeRms(known.noisy(hold, rng), mask, 8);
       ASSERT_EQ(j.groups, 8);
-      ASSERT_EQ(j.windows, int(grid.size()));
+      ASSERT_EQ(j.windows, int(mask.size()));
       sumRms += j.rms;
       sumRms2 += j.rms * j.rms;
       sumError += j.error;
@@ -262,7 +281,7 @@ TEST(ParticleFieldTest, JackknifeErrorOfTheRmsIsItsScatterAndRemovesTheNoiseBias
     const double meanDebiased = sumDebiased / realizations, ofTheMean = scatter / std::sqrt(realizations);
     std::printf("hold %d: %zu windows, true RMS %.5f m/s; mean RMS %.5f (bias %.2e, expected %.2e), debiased %.5f "
                 "(off by %.1e, the mean's error %.1e); jackknife error %.3e, scatter %.3e, analytic %.3e\n",
-                hold, grid.size(), trueRms, meanRms, meanRms - trueRms, bias, meanDebiased, meanDebiased - trueRms,
+                hold, mask.size(), trueRms, meanRms, meanRms - trueRms, bias, meanDebiased, meanDebiased - trueRms,
                 ofTheMean, meanError, scatter, analytic);
     EXPECT_NEAR(scatter, analytic, 0.1 * analytic);
     EXPECT_NEAR(meanError, analytic, 0.1 * analytic);
@@ -271,8 +290,8 @@ TEST(ParticleFieldTest, JackknifeErrorOfTheRmsIsItsScatterAndRemovesTheNoiseBias
   }
   // too few blocks, or no window
   std::mt19937 rng(3);
-  EXPECT_EQ(jackknifeRms(noisyBlocks(grid, m, ux, uz, 0.1, 8, 1, rng), mask, 8).groups, 0);
-  EXPECT_EQ(jackknifeRms(noisyBlocks(grid, m, ux, uz, 0.1, 64, 1, rng), std::vector<uint8_t>(grid.size(), 0), 8).error, -1.0);
+  EXPECT_EQ(jackknifeRms(known.noisy(1, rng, 8), mask, 8).groups, 0);
+  EXPECT_EQ(jackknifeRms(known.noisy(1, rng, 64), std::vector<uint8_t>(mask.size(), 0), 8).error, -1.0);
 }
 
 // The delete-half jackknife over the same kind of 300 realizations: its error of the 10-90 % range
@@ -280,30 +299,20 @@ TEST(ParticleFieldTest, JackknifeErrorOfTheRmsIsItsScatterAndRemovesTheNoiseBias
 // its error of the RMS is the analytic one above, for independent samples and samples correlated
 // over 4 in a row.
 TEST(ParticleFieldTest, DeleteHalfJackknifeErrorOfTheVzRangeIsItsScatter) {
-  const PivField grid = pivWindowGrid(128, 128, PivOptions{});
-  const PixelMapping m{1000, 0, 0.128, 128, 128};
-  std::vector<double> ux(grid.size()), uz(grid.size());
-  double trueSquare = 0;
-  for (size_t k = 0; k < grid.size(); ++k) {
-    ux[k] = 0.1 * std::sin(0.3 * double(k));
-    uz[k] = 0.05 * std::cos(0.7 * double(k));
-    trueSquare += ux[k] * ux[k] + uz[k] * uz[k];
-  }
-  const double W = double(grid.size()), trueRms = std::sqrt(trueSquare / W);
-  const std::vector<uint8_t> mask(grid.size(), 1);
+  const KnownField known;
+  const std::vector<uint8_t>& mask = known.all;
   for (int hold : {1, 4}) {
-    const double sigma = 0.1, samples = 200, s2 = sigma * sigma / (samples / hold);
-    const double analytic = std::sqrt(4 * s2 * (trueSquare + W * 2 * s2)) / W / (2 * trueRms);
+    const double analytic = known.analyticRmsError(hold);
     std::mt19937 rng(21 + hold);
     const int realizations = 300;
     double sumRange = 0, sumRange2 = 0, sumRangeError = 0, sumRmsError = 0;
     for (int r = 0; r < realizations; ++r) {
-      const std::vector<FieldAverage> blocks = noisyBlocks(grid, m, ux, uz, sigma, int(samples), hold, rng);
+      const std::vector<FieldAverage> blocks = known.noisy(hold, rng);
       const SubsampleError range = deleteHalfJackknife(blocks, mask, 8, vzRange);
       const SubsampleError rms = deleteHalfJackknife(blocks, mask, 8, fieldRms);
       ASSERT_EQ(range.groups, 8);
       ASSERT_EQ(range.subsamples, 70);  // C(8, 4)
-      ASSERT_EQ(range.windows, int(grid.size()));
+      ASSERT_EQ(range.windows, int(mask.size()));
       sumRange += range.value;
       sumRange2 += range.value * range.value;
       sumRangeError += range.error;
@@ -319,9 +328,12 @@ TEST(ParticleFieldTest, DeleteHalfJackknifeErrorOfTheVzRangeIsItsScatter) {
     EXPECT_NEAR(rmsError, analytic, 0.1 * analytic);
   }
   std::mt19937 rng(3);
-  EXPECT_EQ(deleteHalfJackknife(noisyBlocks(grid, m, ux, uz, 0.1, 8, 1, rng), mask, 8, vzRange).groups, 0);
-  EXPECT_EQ(deleteHalfJackknife(noisyBlocks(grid, m, ux, uz, 0.1, 64, 1, rng), std::vector<uint8_t>(grid.size(), 0), 8,
-                                vzRange).error, -1.0);
+  EXPECT_EQ(deleteHalfJackknife(known.noisy(1, rng, 8), mask, 8, vzRange).groups, 0);
+  EXPECT_EQ(deleteHalfJackknife(known.noisy(1, rng, 64), std::vector<uint8_t>(mask.size(), 0), 8, vzRange).error, -1.0);
+  // seven blocks: six groups of them, all of the samples
+  const SubsampleError six = deleteHalfJackknife(known.noisy(1, rng, 56), mask, 8, vzRange);
+  EXPECT_EQ(six.groups, 6);
+  EXPECT_EQ(six.subsamples, 20);  // C(6, 3)
 }
 
 }  // namespace
