@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "sim/analysis/velocity_field.h"
 #include "sim/dem/intruder.h"
@@ -27,6 +28,21 @@ std::string row(const char* fmt, std::initializer_list<double> values) {
     out += (out.empty() ? "" : ",") + std::string(buf);
   }
   return out + "\n";
+}
+
+// {"4": e, "8": e, ...}: the error with each of these numbers of groups that the blocks allow;
+// errorFor(g) returns the groups it got and the error
+template <class ErrorFor>
+std::string blockingJson(std::initializer_list<int> groups, ErrorFor errorFor) {
+  std::string out = "{";
+  for (int g : groups) {
+    const auto [got, error] = errorFor(g);
+    if (got != g) continue;
+    char item[64];
+    std::snprintf(item, sizeof item, "%s\"%d\": %.6g", out.size() > 1 ? ", " : "", g, error);
+    out += item;
+  }
+  return out + "}";
 }
 
 }  // namespace
@@ -134,10 +150,18 @@ void FieldAnalysis::write(const sim::Model& model, const std::string& dir, JsonO
   summary.add("convection_strength", hz.p90 - hz.p10);  // table 3.1: the 10-90 % range of v_z
   // its error: a percentile range, so the delete-half jackknife over the same groups
   const sim::SubsampleError rangeError = sim::deleteHalfJackknife(blocks_, mask, kJackknifeGroups, sim::vzRange);
-  if (rangeError.groups == kJackknifeGroups)
+  if (rangeError.groups == kJackknifeGroups) {
     summary.add("convection_strength_error", rangeError.error);
-  else
+    // 4 and 8 groups: 16 would take C(16, 8) = 12,870 halves, a minute at the end of a run on a
+    // 40,000-window grid (70 halves take half a second there)
+    summary.addRaw("convection_strength_error_blocking", blockingJson({kJackknifeGroups / 2, kJackknifeGroups}, [&](int g) {
+                     const sim::SubsampleError e =
+                         g == kJackknifeGroups ? rangeError : sim::deleteHalfJackknife(blocks_, mask, g, sim::vzRange);
+                     return std::pair{e.groups, e.error};
+                   }));
+  } else {
     summary.addRaw("convection_strength_error", "null");
+  }
   summary.add("field_rms", sim::spatialRms(v.vx, v.vz, &mask));  // eq. 5.2
   summary.add("flux_rms", sim::spatialRms(f.vx, f.vz, &mask));
   // split halves: the two half-time averages differ by twice the sampling noise of the whole one
@@ -169,15 +193,10 @@ void FieldAnalysis::write(const sim::Model& model, const std::string& dir, JsonO
     summary.add("field_rms_error", jack.error);
     summary.add("field_rms_debiased", jack.debiased);
     summary.add("field_rms_error_groups", jack.groups);
-    std::string blocking = "{";
-    for (int g : {kJackknifeGroups / 2, kJackknifeGroups, 2 * kJackknifeGroups}) {
-      const sim::JackknifeRms j = g == kJackknifeGroups ? jack : sim::jackknifeRms(blocks_, mask, g);
-      if (j.groups != g) continue;
-      char item[64];
-      std::snprintf(item, sizeof item, "%s\"%d\": %.6g", blocking.size() > 1 ? ", " : "", g, j.error);
-      blocking += item;
-    }
-    summary.addRaw("field_rms_error_blocking", blocking + "}");
+    summary.addRaw("field_rms_error_blocking", blockingJson({kJackknifeGroups / 2, kJackknifeGroups, 2 * kJackknifeGroups}, [&](int g) {
+                     const sim::JackknifeRms j = g == kJackknifeGroups ? jack : sim::jackknifeRms(blocks_, mask, g);
+                     return std::pair{j.groups, j.error};
+                   }));
   } else {
     summary.addRaw("field_rms_error", "null");
     summary.addRaw("field_rms_debiased", "null");

@@ -92,6 +92,17 @@ TEST(FieldNoise, SplitHalvesFindTheSamplingNoiseOfTheAverage) {
   EXPECT_NEAR(error, analytic, 0.6 * analytic);  // a single jackknife over 8 groups scatters by ~27 %
   EXPECT_NEAR(debiased, u, 3 * analytic);
   EXPECT_EQ(number(s, "field_rms_error_groups"), 8);
+  // the blocking figures of both errors: 4 and 8 groups of the 25 blocks (and 16 for the RMS), 8 as
+  // the error itself
+  for (const char* key : {"field_rms_error", "convection_strength_error"}) {
+    const size_t at = s.find("\"" + std::string(key) + "_blocking\": {");
+    ASSERT_NE(at, std::string::npos) << key << "\n" << s;
+    const std::string blocking = s.substr(at, s.find('}', at) - at);
+    std::printf("%s: %.4g m/s; %s}\n", key, number(s, key), blocking.c_str());
+    EXPECT_NE(blocking.find("\"4\": "), std::string::npos) << blocking;
+    EXPECT_EQ(blocking.find("\"16\": ") != std::string::npos, std::string(key) == "field_rms_error") << blocking;
+    EXPECT_NEAR(number(blocking, "8"), number(s, key), 1e-5 * number(s, key)) << blocking;  // 6 digits
+  }
   ASSERT_GT(windows, 8);
   EXPECT_EQ(number(s, "field_samples"), samples);
   EXPECT_NEAR(measured, expected, 0.2 * expected);
