@@ -74,4 +74,15 @@ std::string readCheckpointFile(const std::string& path, std::uint64_t fingerprin
   }
 }
 
+double runCheckpointTime(const std::string& payload) {
+  sim::ArchiveReader in(payload);  // the order of the run's checkpoint (app/headless_run.cpp)
+  in.tag("RUNP");
+  RunProgress run;
+  in.pod(run);
+  in.tag("STAT");  // sim/checkpoint.cpp: the State starts with its time
+  double time = 0;
+  in.pod(time);
+  return time;
+}
+
 }  // namespace vibrobed::app

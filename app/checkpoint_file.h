@@ -32,4 +32,8 @@ void writeCheckpointFile(const std::string& path, std::uint64_t fingerprint, con
 // corrupt, another scene.
 std::string readCheckpointFile(const std::string& path, std::uint64_t fingerprint, const std::string& context);
 
+// The simulated time [s] of a `vibrobed run` checkpoint's payload: where --resume starts from.
+// Throws sim::CheckpointError when the payload is not a run's.
+double runCheckpointTime(const std::string& payload);
+
 }  // namespace vibrobed::app

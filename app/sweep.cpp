@@ -1,7 +1,8 @@
 // `vibrobed sweep SCENE --vary f=a:b:step ...`: runs every grid point headlessly as a child
 // `vibrobed run` (up to --jobs at once) into DIR/point_K/, then writes DIR/results.csv and
 // DIR/phase_diagram.png (thesis fig. 4.1). Resumable; --point K and --collect split a sweep
-// over a cluster scheduler.
+// over a cluster scheduler. With --checkpoint-every, points resume from their checkpoints: a broken
+// point, or every point when a later --time is asked; --reanalyse rewrites finished points' figures.
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -16,6 +17,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "app/checkpoint_file.h"
 #include "app/commands.h"
 #include "app/phase_diagram.h"
 #include "app/run_output.h"
@@ -38,6 +40,8 @@ struct SweepOptions {
   int threadsPerJob = 1;          // --threads-per-job
   int point = -1;                 // --point K
   bool collect = false;           // --collect
+  double checkpointEvery = 0;     // --checkpoint-every [s]; 0: points keep no checkpoint
+  bool reanalyse = false;         // --reanalyse
 };
 
 // Everything a point needs, fixed for the whole sweep.
@@ -97,15 +101,49 @@ void writePointJson(const Sweep& sw, const SweepPoint& p, const std::string& dir
   j.write(dir + "/point.json");
 }
 
+// How a point's run starts: from t = 0; from its checkpoint (--resume); finished from a checkpoint
+// at its end time without stepping (--reanalyse: the run was killed between its last checkpoint and
+// its summary); or a finished point's figures rewritten by this build (sweep --reanalyse, keeping
+// the run's own summary.json for its status and timings).
+enum class Start { Fresh, Resume, Finish, Reanalyse };
+
+// How a point that is not done starts: with --checkpoint-every, from point_K/checkpoint.bin when
+// it holds this point's scene and overrides (the run's own check) at a time before the end, as a
+// killed point's or one of a sweep asked for a later --time; else from t = 0.
+Start howToStart(const Sweep& sw, const SweepPoint& p) {
+  const std::string path = pointDir(sw.opt.out, p.index) + "/checkpoint.bin";
+  if (sw.opt.checkpointEvery <= 0 || !fs::exists(path)) return Start::Fresh;
+  const std::vector<std::string> sets = pointOverrides(sw.axes, p, sw.vibration, sw.opt.sets);
+  try {
+    const double t = runCheckpointTime(readCheckpointFile(path, sceneFingerprint(sw.scenePath, sets), "sweep"));
+    std::vector<std::string> timed = sets;  // the end time and step as the run compiles them
+    if (sw.opt.time >= 0) timed.push_back("time.end=" + std::to_string(sw.opt.time));
+    const sim::Compiled compiled = loadAndCompile(sw.scenePath, timed);
+    const double end = compiled.model.endTime, halfStep = 0.5 * compiled.model.particleTimeStep;
+    if (t < end - halfStep) return Start::Resume;
+    if (t < end + halfStep) return Start::Finish;
+    std::fprintf(stderr, "sweep: point %d: its checkpoint at t = %.6g s is past the end time %.6g s; it starts over\n",
+                 p.index, t, end);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "sweep: point %d: %s; it starts over\n", p.index, e.what());
+  }
+  return Start::Fresh;
+}
+
 // Starts `vibrobed run` for one point (this very binary); output goes to DIR/point_K/log.txt.
-pid_t launchPoint(const Sweep& sw, const SweepPoint& p) {
+pid_t launchPoint(const Sweep& sw, const SweepPoint& p, Start start) {
   const std::string dir = pointDir(sw.opt.out, p.index);
   fs::create_directories(dir);
-  fs::remove(dir + "/summary.json");  // a stale summary must not mark a broken rerun as done
-  writePointJson(sw, p, dir);
+  if (start != Start::Reanalyse) {
+    fs::remove(dir + "/summary.json");  // a stale summary must not mark a broken rerun as done
+    writePointJson(sw, p, dir);
+  }
   std::vector<std::string> args = {"vibrobed", "run", sw.scenePath, "--out", dir, "--quiet",
                                    "--threads", std::to_string(sw.opt.threadsPerJob)};
   if (sw.opt.time >= 0) args.insert(args.end(), {"--time", timeText(sw.opt.time)});
+  if (start == Start::Resume) args.push_back("--resume");
+  if (start == Start::Finish || start == Start::Reanalyse) args.push_back("--reanalyse");
+  else if (sw.opt.checkpointEvery > 0) args.insert(args.end(), {"--checkpoint-every", timeText(sw.opt.checkpointEvery)});
   for (const std::string& s : pointOverrides(sw.axes, p, sw.vibration, sw.opt.sets)) args.insert(args.end(), {"--set", s});
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -136,9 +174,15 @@ void reportPoint(const Sweep& sw, const SweepPoint& p, double seconds) {
                jsonValue(summary, "final_h_rel").value_or("-").c_str(), seconds);
 }
 
+// A point to run and how it starts
+struct Pending {
+  int index;
+  Start start;
+};
+
 // Runs the given points, at most --jobs at once. A scene error (exit code 2: a bad key or value
 // in the grid) stops launching more. Returns false when stopped by a signal or a scene error.
-bool runPoints(const Sweep& sw, const std::vector<int>& pending) {
+bool runPoints(const Sweep& sw, const std::vector<Pending>& pending) {
   using Clock = std::chrono::steady_clock;
   struct sigaction act {};
   act.sa_handler = onStopSignal;  // no SA_RESTART: waitpid returns on a signal
@@ -149,8 +193,8 @@ bool runPoints(const Sweep& sw, const std::vector<int>& pending) {
   bool sceneError = false;
   while ((next < pending.size() || !running.empty()) && !gStopSignal) {
     while (next < pending.size() && int(running.size()) < sw.opt.jobs && !gStopSignal && !sceneError) {
-      const int k = pending[next++];
-      running[launchPoint(sw, sw.points[k])] = {k, Clock::now()};
+      const Pending& k = pending[next++];
+      running[launchPoint(sw, sw.points[k.index], k.start)] = {k.index, Clock::now()};
     }
     if (running.empty()) break;  // a scene error stopped the launches
     int status = 0;
@@ -172,7 +216,8 @@ bool runPoints(const Sweep& sw, const std::vector<int>& pending) {
   if (!gStopSignal) return !sceneError;
   for (const auto& [pid, what] : running) kill(pid, SIGTERM);
   for (const auto& [pid, what] : running) waitpid(pid, nullptr, 0);
-  std::fprintf(stderr, "sweep: stopped by signal %d; rerun the same command to resume\n", int(gStopSignal));
+  std::fprintf(stderr, "sweep: stopped by signal %d; rerun the same command to resume%s\n", int(gStopSignal),
+               sw.opt.checkpointEvery > 0 ? " (the running points from the checkpoints they wrote on stopping)" : "");
   return false;
 }
 
@@ -217,6 +262,39 @@ int collect(const Sweep& sw) {
   return notDone;
 }
 
+// How a point not done starts, with a line for those that do not start from t = 0
+Pending pendingPoint(const Sweep& sw, const SweepPoint& p) {
+  const Start start = howToStart(sw, p);
+  if (start == Start::Resume) std::fprintf(stderr, "sweep: point %d resumes from its checkpoint\n", p.index);
+  if (start == Start::Finish)
+    std::fprintf(stderr, "sweep: point %d has a checkpoint at its end time but no summary; its analyses are written from it\n", p.index);
+  return {p.index, start};
+}
+
+// sweep --reanalyse: every finished point with a checkpoint gets its summary.json and analyses
+// again from this build (`vibrobed run --reanalyse`), then results.csv and the diagram
+int reanalysePoints(const Sweep& sw) {
+  std::vector<Pending> todo;
+  int notDone = 0, noCheckpoint = 0, unstable = 0;
+  for (const SweepPoint& p : sw.points) {
+    if (sw.opt.point >= 0 && p.index != sw.opt.point) continue;
+    const std::string dir = pointDir(sw.opt.out, p.index);
+    if (!pointIsDone(sw, p)) ++notDone;
+    else if (!fs::exists(dir + "/checkpoint.bin")) ++noCheckpoint;
+    else if (jsonValue(readTextFile(dir + "/summary.json"), "status") == "unstable") ++unstable;  // not the run's analyses
+    else todo.push_back({p.index, Start::Reanalyse});
+  }
+  std::fprintf(stderr,
+               "sweep: reanalysing %zu points from their checkpoints; kept as they are: %d without a checkpoint (run "
+               "with --checkpoint-every to keep one), %d unstable; %d not done (rerun without --reanalyse)\n",
+               todo.size(), noCheckpoint, unstable, notDone);
+  const bool ran = runPoints(sw, todo);
+  if (gStopSignal) return 130;
+  if (!ran) return 2;
+  if (sw.opt.point >= 0) return notDone == 0 ? 0 : 1;
+  return collect(sw) == 0 ? 0 : 1;
+}
+
 int runSweep(const SweepOptions& opt) {
   Sweep sw;
   sw.opt = opt;
@@ -226,26 +304,28 @@ int runSweep(const SweepOptions& opt) {
   sw.vibration = readSceneVibration(sw.scenePath, opt.sets);
   fs::create_directories(opt.out);
   if (opt.collect) return collect(sw) == 0 ? 0 : 1;
+  if (opt.point >= int(sw.points.size()))
+    throw std::invalid_argument("--point " + std::to_string(opt.point) + ": the grid has " +
+                                std::to_string(sw.points.size()) + " points (0.." + std::to_string(sw.points.size() - 1) + ")");
+  if (opt.reanalyse) return reanalysePoints(sw);
 
   if (opt.point >= 0) {
-    if (opt.point >= int(sw.points.size()))
-      throw std::invalid_argument("--point " + std::to_string(opt.point) + ": the grid has " +
-                                  std::to_string(sw.points.size()) + " points (0.." +
-                                  std::to_string(sw.points.size() - 1) + ")");
     if (pointIsDone(sw, sw.points[opt.point])) {
       std::fprintf(stderr, "sweep: point %d already done; skipped\n", opt.point);
       return 0;
     }
-    runPoints(sw, {opt.point});
+    runPoints(sw, {pendingPoint(sw, sw.points[opt.point])});
     if (gStopSignal) return 130;
     return pointIsDone(sw, sw.points[opt.point]) ? 0 : 1;
   }
 
-  std::vector<int> pending;
+  std::vector<Pending> pending;
   for (const SweepPoint& p : sw.points)
-    if (!pointIsDone(sw, p)) pending.push_back(p.index);
-  std::fprintf(stderr, "sweep: %zu points, %zu done, %zu to run, %d at once\n", sw.points.size(),
-               sw.points.size() - pending.size(), pending.size(), opt.jobs);
+    if (!pointIsDone(sw, p)) pending.push_back(pendingPoint(sw, p));
+  int fromCheckpoint = 0;
+  for (const Pending& p : pending) fromCheckpoint += p.start != Start::Fresh;
+  std::fprintf(stderr, "sweep: %zu points, %zu done, %zu to run (%d from their checkpoints), %d at once\n", sw.points.size(),
+               sw.points.size() - pending.size(), pending.size(), fromCheckpoint, opt.jobs);
   const bool ran = runPoints(sw, pending);
   if (gStopSignal) return 130;
   if (!ran) return 2;
@@ -268,7 +348,15 @@ void registerSweepCommand(CLI::App& root, int& exitCode) {
   cmd->add_option("--jobs", opt->jobs, "Points run at once")->check(CLI::Range(1, 1024));
   cmd->add_option("--threads-per-job", opt->threadsPerJob, "OpenMP threads of each point")->check(CLI::Range(1, 256));
   cmd->add_option("--point", opt->point, "Run only point K (for job arrays); no results.csv")->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--collect", opt->collect, "Only build results.csv and the diagram from the point folders");
+  CLI::Option* collectFlag = cmd->add_flag("--collect", opt->collect, "Only build results.csv and the diagram from the point folders");
+  cmd->add_option("--checkpoint-every", opt->checkpointEvery,
+                  "Each point writes point_K/checkpoint.bin every S of simulated time and at its end: a broken point "
+                  "resumes from it, a rerun with a later --time runs the finished points on, --reanalyse can use it")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--reanalyse", opt->reanalyse,
+                "Rewrite the summaries and analyses of the finished points from their checkpoints with this build "
+                "(no stepping), then results.csv and the diagram")
+      ->excludes(collectFlag);
   cmd->callback([opt, &exitCode]() { exitCode = runSweep(*opt); });
 }
 

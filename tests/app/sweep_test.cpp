@@ -1,6 +1,7 @@
 // Tests app/sweep.cpp and app/sweep_grid.cpp: grid expansion and overrides, a 4-point sweep
 // through the built binary (results.csv, phase_diagram.png), --point / --collect, and a sweep
-// killed mid-way that a rerun completes without redoing finished points.
+// killed mid-way that a rerun completes without redoing finished points; with --checkpoint-every,
+// a stopped point that resumes, a later --time that runs finished points on, and --reanalyse.
 #include "app/sweep_grid.h"
 
 #include <gtest/gtest.h>
@@ -15,7 +16,9 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -248,6 +251,103 @@ TEST(Sweep, KilledSweepResumesWithoutRedoingFinishedPoints) {
   EXPECT_EQ(csv.find("failed"), std::string::npos);
   // nothing left to do: a third run runs nothing
   EXPECT_NE(runBinary("sweep " + scene.string() + " " + grid).output.find("4 done, 0 to run"), std::string::npos);
+}
+
+// With --checkpoint-every a stopped sweep's running point goes on from the checkpoint it wrote on
+// SIGTERM, as the sweep never stopped; a later --time runs the finished points on from their end
+// checkpoints; --reanalyse writes their analyses again without stepping.
+TEST(Sweep, CheckpointedPointsResumeRunOnAndReanalyse) {
+  const fs::path scene = writeScene("tiny.toml", kTiny);
+  const fs::path out = kDir / "checkpointed", reference = kDir / "uncheckpointed";
+  fs::remove_all(out);
+  fs::remove_all(reference);
+  const std::string grid = "--vary gamma=2,3 --jobs 1 --checkpoint-every 0.05 --out " + out.string();
+  const fs::path log = kDir / "stopped.log";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
+    const std::string args = "sweep " + scene.string() + " --time 0.3 " + grid;
+    std::vector<std::string> words = {"vibrobed"};
+    std::istringstream in(args);
+    for (std::string w; in >> w;) words.push_back(w);
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    execv(VIBROBED_BINARY, argv.data());
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(out / "point_0" / "checkpoint.bin") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGTERM);  // the sweep passes it on to its running point
+  int status = 0;
+  waitpid(pid, &status, 0);
+  std::printf("%s", readTextFile(log.string()).c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const std::string stopped = readTextFile((out / "point_0" / "summary.json").string());
+  ASSERT_EQ(jsonValue(stopped, "status"), "interrupted") << "point 0 ended before the stop";
+  std::printf("point 0 stopped at t = %s s\n", jsonValue(stopped, "simulated_time").value_or("?").c_str());
+
+  const Result resumed = runBinary("sweep " + scene.string() + " --time 0.3 " + grid);
+  std::printf("%s", resumed.output.c_str());
+  ASSERT_EQ(resumed.exitCode, 0);
+  EXPECT_NE(resumed.output.find("2 to run (1 from their checkpoints)"), std::string::npos);
+  EXPECT_NE(resumed.output.find("point 0 resumes from its checkpoint"), std::string::npos);
+  ASSERT_EQ(runBinary("sweep " + scene.string() + " --time 0.3 --vary gamma=2,3 --out " + reference.string()).exitCode, 0);
+  for (const char* file : {"stats.csv", "profile.csv", "cycle.csv"})
+    EXPECT_EQ(readTextFile((out / "point_0" / file).string()), readTextFile((reference / "point_0" / file).string()))
+        << file << " of the resumed point differs from the point run in one go";
+  const std::string summary0 = readTextFile((out / "point_0" / "summary.json").string());
+  EXPECT_EQ(jsonValue(summary0, "resumed_from"), jsonValue(stopped, "simulated_time"));
+  EXPECT_EQ(jsonValue(summary0, "final_h_rel"),
+            jsonValue(readTextFile((reference / "point_0" / "summary.json").string()), "final_h_rel"));
+
+  // a later --time: both points run on from their end checkpoints
+  const Result longer = runBinary("sweep " + scene.string() + " --time 0.35 " + grid);
+  std::printf("%s", longer.output.c_str());
+  ASSERT_EQ(longer.exitCode, 0);
+  EXPECT_NE(longer.output.find("0 done, 2 to run (2 from their checkpoints)"), std::string::npos);
+  for (int k = 0; k < 2; ++k) {
+    const std::string s = readTextFile((out / ("point_" + std::to_string(k)) / "summary.json").string());
+    EXPECT_NEAR(std::stod(jsonValue(s, "resumed_from").value_or("0")), 0.3, 1e-4) << "point " << k;
+    EXPECT_NEAR(std::stod(jsonValue(s, "simulated_time").value_or("0")), 0.35, 1e-4) << "point " << k;
+  }
+  EXPECT_EQ(lines(readTextFile((out / "results.csv").string())), 3);
+  // killed between its end checkpoint and its summary: the point is finished from the checkpoint
+  const std::string ended = readTextFile((out / "point_0" / "summary.json").string());
+  fs::remove(out / "point_0" / "summary.json");
+  const Result finished = runBinary("sweep " + scene.string() + " --time 0.35 " + grid);
+  ASSERT_EQ(finished.exitCode, 0);
+  EXPECT_NE(finished.output.find("point 0 has a checkpoint at its end time but no summary"), std::string::npos);
+  const std::string rewritten = readTextFile((out / "point_0" / "summary.json").string());
+  EXPECT_EQ(jsonValue(rewritten, "status"), "completed");
+  EXPECT_EQ(jsonValue(rewritten, "segregation_intensity"), jsonValue(ended, "segregation_intensity"));
+
+  // --reanalyse: a lost analysis file and summary figure come back as they were, the point's
+  // status and timings are its run's
+  const fs::path p1 = out / "point_1";
+  const std::string profile = readTextFile((p1 / "profile.csv").string()), before = readTextFile((p1 / "summary.json").string());
+  fs::remove(p1 / "profile.csv");
+  std::string stripped = before;
+  stripped.erase(stripped.find("\"segregation_intensity\""), stripped.find('\n', stripped.find("\"segregation_intensity\"")) -
+                                                                 stripped.find("\"segregation_intensity\"") + 1);
+  std::ofstream(p1 / "summary.json") << stripped;
+  const Result again = runBinary("sweep " + scene.string() + " --time 0.35 " + grid + " --reanalyse");
+  std::printf("%s", again.output.c_str());
+  ASSERT_EQ(again.exitCode, 0);
+  EXPECT_NE(again.output.find("reanalysing 2 points"), std::string::npos);
+  EXPECT_EQ(readTextFile((p1 / "profile.csv").string()), profile);
+  const std::string after = readTextFile((p1 / "summary.json").string());
+  for (const char* key : {"segregation_intensity", "classification", "wall_time", "resumed_from", "status"})
+    EXPECT_EQ(jsonValue(after, key), jsonValue(before, key)) << key;
+  EXPECT_TRUE(jsonValue(after, "reanalysed_by"));
+  // a shorter --time than the checkpoints' starts the points over
+  const Result shorter = runBinary("sweep " + scene.string() + " --time 0.1 " + grid);
+  EXPECT_EQ(shorter.exitCode, 0);
+  EXPECT_NE(shorter.output.find("is past the end time"), std::string::npos);
+  EXPECT_NE(shorter.output.find("(0 from their checkpoints)"), std::string::npos);
 }
 
 }  // namespace
