@@ -202,7 +202,7 @@ int reanalyseRun(const RunOptions& opt, sim::Compiled& compiled, const std::stri
 
 int runHeadless(const RunOptions& opt) {
   std::vector<std::string> sets = opt.sets;
-  if (opt.time >= 0) sets.push_back("time.end=" + std::to_string(opt.time));
+  if (opt.time >= 0) sets.push_back(endTimeOverride(opt.time));
   sim::Compiled compiled = loadAndCompile(opt.scene, sets);
   const sim::Model& model = compiled.model;
   sim::State& state = compiled.state;

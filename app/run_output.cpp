@@ -121,6 +121,12 @@ void StatsWriter::writeRow(const sim::Model& model, const sim::State& state, con
   ++rows_;
 }
 
+std::string endTimeOverride(double seconds) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "time.end=%.17g", seconds);
+  return buf;
+}
+
 std::string jsonEscape(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {

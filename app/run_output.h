@@ -54,5 +54,8 @@ std::string jsonEscape(const std::string& s);
 // nullopt.
 std::optional<std::string> summaryRawValue(const std::string& json, const std::string& key);
 void writeFileAtomically(const std::string& path, const std::string& text);
+// "time.end=T" for --time T: all 17 digits, so that the scene gets the very number asked for
+// (std::to_string kept 6 decimals: --time 4e-7 became 0, 0.0123456789 became 0.012346)
+std::string endTimeOverride(double seconds);
 
 }  // namespace vibrobed::app

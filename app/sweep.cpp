@@ -117,7 +117,7 @@ Start howToStart(const Sweep& sw, const SweepPoint& p) {
   try {
     const double t = runCheckpointTime(readCheckpointFile(path, sceneFingerprint(sw.scenePath, sets), "sweep"));
     std::vector<std::string> timed = sets;  // the end time and step as the run compiles them
-    if (sw.opt.time >= 0) timed.push_back("time.end=" + std::to_string(sw.opt.time));
+    if (sw.opt.time >= 0) timed.push_back(endTimeOverride(sw.opt.time));
     const sim::Compiled compiled = loadAndCompile(sw.scenePath, timed);
     const double end = compiled.model.endTime, halfStep = 0.5 * compiled.model.particleTimeStep;
     if (t < end - halfStep) return Start::Resume;

@@ -4,6 +4,8 @@
 
 #include "support/run_binary.h"
 
+#include "app/run_output.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -73,6 +75,17 @@ TEST(HeadlessRun, WritesStatsAndSummary) {
   EXPECT_NE(json.find("\"status\": \"completed\""), std::string::npos);
   EXPECT_NE(json.find("\"particle_steps_per_s\""), std::string::npos);
   EXPECT_NE(json.find("\"particles\": 400"), std::string::npos);
+}
+
+// --time reaches the scene as the very number given: std::to_string's six decimals made
+// --time 4e-7 an end time of 0 and --time 0.0123456789 one of 0.012346
+TEST(HeadlessRun, TimeOptionReachesTheSceneWithAllItsDigits) {
+  for (double t : {4e-7, 0.0123456789, 2.0, 16.0 / 3.0, 1e-12}) {
+    const std::string set = vibrobed::app::endTimeOverride(t);
+    ASSERT_EQ(set.rfind("time.end=", 0), 0u) << set;
+    EXPECT_EQ(std::stod(set.substr(9)), t) << set;
+    std::printf("--time %.17g -> %s\n", t, set.c_str());
+  }
 }
 
 TEST(HeadlessRun, SceneErrorNamesKeyAndLine) {
