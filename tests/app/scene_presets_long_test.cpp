@@ -2,7 +2,7 @@
 // S4 without friction reduced), the S5 trend of ch. 3 at thesis size and the S6-S7 trends of ch. 5
 // and 6 at reduced size (S6 at a third of the thesis's width and beads, S7 in half its width with
 // its bed height), every point of a series a child `vibrobed run` (one thread unless the
-// point says otherwise), the points of a series at once.
+// point says otherwise), the one-thread points of a series at once and a point of more threads alone.
 // Outputs stay in <build>/tests/long_runs/ (frames included) for docs/validation.md.
 #include <gtest/gtest.h>
 
@@ -37,19 +37,27 @@ struct Point {
   int threads = 1;
 };
 
-// runs the points concurrently (nice, one thread each unless a point says otherwise); returns their
-// summary.json texts
+// runs the points (nice, one thread each unless a point says otherwise): the one-thread points all
+// at once, then each point of more threads alone. Beside another run on the 2 cores, the threads of
+// one run wait for each other at every parallel step: in session 18 the 2-thread S4 reference made
+// 2.4e6 particle-steps/s beside the one-thread S4-small run, against 1.9e7 alone. Returns their
+// summary.json texts.
 std::vector<std::string> runSeries(const std::string& series, const std::string& preset, const std::string& common,
                                    const std::vector<Point>& points) {
   const fs::path root = fs::current_path() / "long_runs" / series;
   fs::create_directories(root);
-  std::string script = "(";
-  for (const Point& p : points) {
+  auto command = [&](const Point& p) {
     fs::remove_all(root / p.label);
-    script += " nice " + std::string(VIBROBED_BINARY) + " run " + (p.preset.empty() ? preset : p.preset) + " --quiet --threads " + std::to_string(p.threads) + " --out " +
-              (root / p.label).string() + " " + common + " " + p.args + " > " + (root / (p.label + ".log")).string() + " 2>&1 &";
-  }
+    return " nice " + std::string(VIBROBED_BINARY) + " run " + (p.preset.empty() ? preset : p.preset) + " --quiet --threads " +
+           std::to_string(p.threads) + " --out " + (root / p.label).string() + " " + common + " " + p.args + " > " +
+           (root / (p.label + ".log")).string() + " 2>&1";
+  };
+  std::string script = "(";
+  for (const Point& p : points)
+    if (p.threads == 1) script += command(p) + " &";
   script += " wait)";
+  for (const Point& p : points)
+    if (p.threads > 1) script += ";" + command(p);
   std::printf("%s\n", script.c_str());
   EXPECT_EQ(std::system(script.c_str()), 0);
   std::vector<std::string> out;
@@ -118,7 +126,8 @@ TEST(ScenePresetsLong, BronzeRisesInAirNotInVacuumNorBetweenTwoPorousWalls) {
 }
 
 // S4 (thesis §4.6.2, table 4.2). The reference (mu_pp = mu_pw = 0.1) at thesis size (30,000 particles
-// in the 8.25 mm box) to 10.17 s on two threads, about 2 h 10 min on a quiet 2-core machine: the
+// in the 8.25 mm box) to 10.17 s on two threads, about 2 h 10 min on a quiet 2-core machine (then the
+// -small point on one thread, ~20 min): the
 // sandwich forms by ~10 s (thesis fig. 4.6); the -small size does not get there in 12 s
 // (docs/validation.md). Without friction (mu_pp = mu_pw = 0) at the -small size, 12 s: bronze at
 // the bottom (thesis fig. 4.9), as also at the full bed height in the narrow box and at thesis size
