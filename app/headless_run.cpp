@@ -13,6 +13,8 @@
 #include <memory>
 #include <optional>
 
+#include <unistd.h>
+
 #include "app/checkpoint_file.h"
 #include "app/commands.h"
 #include "app/run_analysis.h"
@@ -33,17 +35,33 @@ namespace {
 
 bool gProgressOpen = false;  // a progress line without its newline is on stderr
 
-// t0: where this process started (a resumed run's checkpoint time); the settling before t = 0 is not counted
-void progress(double t, double t0, double end, double wall, bool final) {
-  const double done = end > 0 ? std::clamp(t / end, 0.0, 1.0) : 1.0;
-  const double simulated = std::max(t, 0.0) - std::max(t0, 0.0);
-  const double ratio = wall > 0 ? simulated / wall : 0;
-  const double eta = ratio > 0 ? (end - std::max(t, 0.0)) / ratio : 0;
-  std::fprintf(stderr, "\r  %5.1f %%  t = %.4f s  sim/wall = %.3g  ETA %.0f s   %s", 100 * done, t, ratio, eta,
-               final ? "\n" : "");
-  std::fflush(stderr);
-  gProgressOpen = !final;
-}
+// The progress line on stderr: rewritten in place every second on a terminal; into a file or a
+// pipe (a CI log, nohup) a line of its own every 30 s, so that a long run's log stays readable.
+struct Progress {
+  bool terminal = isatty(fileno(stderr)) != 0;
+  double every = terminal ? 1.0 : 30.0;  // [s] of wall time between lines
+  double next = every;                   // [s] wall time of the next line
+  double wallAtStart = -1;               // [s] wall time when the run proper began (t = 0, after the settling)
+
+  // t0: where this process started (a resumed run's checkpoint time); the settling before t = 0 is
+  // neither in sim/wall nor in the ETA
+  void show(double t, double t0, double end, double wall, bool final) {
+    const double start = std::max(t0, 0.0);
+    const char* lead = terminal ? "\r" : "";
+    const char* tail = final || !terminal ? "\n" : "";
+    if (t < start) {
+      std::fprintf(stderr, "%s  settling the bed: t = %.4f s (the run starts at t = 0)   %s", lead, t, tail);
+    } else {
+      const double done = end > 0 ? std::clamp(t / end, 0.0, 1.0) : 1.0;
+      const double seconds = wall - wallAtStart;
+      const double ratio = seconds > 0 ? (t - start) / seconds : 0;
+      const double eta = ratio > 0 ? std::max(end - t, 0.0) / ratio : 0;
+      std::fprintf(stderr, "%s  %5.1f %%  t = %.4f s  sim/wall = %.3g  ETA %.0f s   %s", lead, 100 * done, t, ratio, eta, tail);
+    }
+    std::fflush(stderr);
+    gProgressOpen = *tail == '\0';
+  }
+};
 
 // SIGINT / SIGTERM: finish the step, write the checkpoint (if the run keeps one), the summary and the
 // analyses so far, stop. A second signal while that runs ends the process at once.
@@ -254,7 +272,8 @@ int runHeadless(const RunOptions& opt) {
   const double startTime = state.time;  // > 0 after --resume
   auto wall = [&start]() { return std::chrono::duration<double>(Clock::now() - start).count(); };
   double& nextOutput = run.nextOutput;
-  double nextProgress = 1.0;
+  Progress progressLine;
+  if (startTime >= 0) progressLine.wallAtStart = 0;  // resumed, or nothing to settle: the run proper starts at once
   std::string status = "completed", diagnosis;
   int exitCode = 0;
   const double eps = 0.5 * model.particleTimeStep;
@@ -318,9 +337,10 @@ int runHeadless(const RunOptions& opt) {
       analysis.afterStep(model, state);
       field.afterStep(model, state);
       impact.afterStep(model, state);
-      if (!opt.quiet && wall() > nextProgress) {
-        progress(state.time, startTime, model.endTime, wall(), false);
-        nextProgress = wall() + 1.0;
+      if (progressLine.wallAtStart < 0 && state.time >= 0) progressLine.wallAtStart = wall();
+      if (!opt.quiet && wall() > progressLine.next) {
+        progressLine.show(state.time, startTime, model.endTime, wall(), false);
+        progressLine.next = wall() + progressLine.every;
       }
     }
     if (status == "completed") {
@@ -342,7 +362,7 @@ int runHeadless(const RunOptions& opt) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   const double seconds = wall();
-  if (!opt.quiet) progress(state.time, startTime, model.endTime, seconds, true);
+  if (!opt.quiet) progressLine.show(state.time, startTime, model.endTime, seconds, true);
   if (!frames.finish() && exitCode == 0) exitCode = 1;
   if (frames.framesWritten() > 0 && !frames.framesDir().empty()) std::fprintf(stderr, "vibrobed: %d frames in %s\n", frames.framesWritten(), frames.framesDir().c_str());
 

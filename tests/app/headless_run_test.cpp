@@ -77,6 +77,21 @@ TEST(HeadlessRun, WritesStatsAndSummary) {
   EXPECT_NE(json.find("\"particles\": 400"), std::string::npos);
 }
 
+// Into a file (a CI log, nohup) the progress is whole lines, without the carriage returns that
+// rewrite the line in place on a terminal
+TEST(HeadlessRun, ProgressIntoAFileIsWholeLines) {
+  const fs::path scene = writeScene("tiny.toml", kSmall);
+  const fs::path out = fs::temp_directory_path() / "vibrobed_run_test" / "progress";
+  fs::remove_all(out);
+  const Result r = runBinary("run " + scene.string() + " --out " + out.string() + " --set packing.settle_time=0.004");
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.exitCode, 0);
+  EXPECT_EQ(r.output.find('\r'), std::string::npos);
+  const size_t line = r.output.find("100.0 %  t = 0.0100 s  sim/wall = ");
+  ASSERT_NE(line, std::string::npos);
+  EXPECT_NE(r.output.find('\n', line), std::string::npos);
+}
+
 // --time reaches the scene as the very number given: std::to_string's six decimals made
 // --time 4e-7 an end time of 0 and --time 0.0123456789 one of 0.012346
 TEST(HeadlessRun, TimeOptionReachesTheSceneWithAllItsDigits) {
