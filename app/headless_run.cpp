@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 
+#include <omp.h>
 #include <unistd.h>
 
 #include "app/checkpoint_file.h"
@@ -262,6 +263,11 @@ int runHeadless(const RunOptions& opt) {
     std::fprintf(stderr, "vibrobed: notice: %s/stats.csv was begun by an earlier build: %s added, empty in its %d rows before the checkpoint\n",
                  out.c_str(), added.c_str(), stats.rows());
   }
+  if (const int cores = omp_get_num_procs(); opt.threads > cores)
+    compiled.notices.push_back("--threads " + std::to_string(opt.threads) + " on " + std::to_string(cores) +
+                               " cores: threads that share a core wait for each other at every parallel step (a "
+                               "2-thread run beside a 1-thread one on 2 cores ran 5.6 times slower); --threads " +
+                               std::to_string(cores) + " is the most this machine runs at full speed");
   for (const std::string& n : compiled.notices) std::fprintf(stderr, "vibrobed: notice: %s\n", n.c_str());
   std::fprintf(stderr, "vibrobed run %s: %d particles, dt = %.4g s (K_N = %.3g), %d sub-steps per DT, %s\n",
                model.name.c_str(), state.nParticles, model.particleTimeStep, model.stepsPerContact,

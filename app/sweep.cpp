@@ -3,6 +3,7 @@
 // DIR/phase_diagram.png (thesis fig. 4.1). Resumable; --point K and --collect split a sweep
 // over a cluster scheduler. With --checkpoint-every, points resume from their checkpoints: a broken
 // point, or every point when a later --time is asked; --reanalyse rewrites finished points' figures.
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <omp.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -324,6 +326,13 @@ int runSweep(const SweepOptions& opt) {
     if (!pointIsDone(sw, p)) pending.push_back(pendingPoint(sw, p));
   int fromCheckpoint = 0;
   for (const Pending& p : pending) fromCheckpoint += p.start != Start::Fresh;
+  const int atOnce = std::min<int>(opt.jobs, int(pending.size())), cores = omp_get_num_procs();
+  if (opt.threadsPerJob > 1 && atOnce * opt.threadsPerJob > cores)
+    std::fprintf(stderr,
+                 "sweep: notice: %d points of %d threads at once on %d cores: the threads of a run that shares the "
+                 "cores wait for each other at every parallel step (a 2-thread run beside a 1-thread one on 2 cores "
+                 "ran 5.6 times slower); --jobs %d keeps them apart\n",
+                 atOnce, opt.threadsPerJob, cores, std::max(1, cores / opt.threadsPerJob));
   std::fprintf(stderr, "sweep: %zu points, %zu done, %zu to run (%d from their checkpoints), %d at once\n", sw.points.size(),
                sw.points.size() - pending.size(), pending.size(), fromCheckpoint, opt.jobs);
   const bool ran = runPoints(sw, pending);

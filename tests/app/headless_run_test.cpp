@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include <omp.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -90,6 +91,22 @@ TEST(HeadlessRun, ProgressIntoAFileIsWholeLines) {
   const size_t line = r.output.find("100.0 %  t = 0.0100 s  sim/wall = ");
   ASSERT_NE(line, std::string::npos);
   EXPECT_NE(r.output.find('\n', line), std::string::npos);
+}
+
+// More threads than cores is said before stepping, on stderr and in summary.json's notices
+TEST(HeadlessRun, MoreThreadsThanCoresIsANotice) {
+  const fs::path scene = writeScene("tiny.toml", kSmall);
+  const fs::path out = fs::temp_directory_path() / "vibrobed_run_test" / "threads";
+  fs::remove_all(out);
+  const int threads = omp_get_num_procs() + 1;
+  const Result r = runBinary("run " + scene.string() + " --out " + out.string() + " --quiet --time 0.002 --threads " +
+                             std::to_string(threads));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string notice = "--threads " + std::to_string(threads) + " on " + std::to_string(threads - 1) + " cores";
+  EXPECT_NE(r.output.find("notice: " + notice), std::string::npos) << r.output;
+  EXPECT_NE(readFile(out / "summary.json").find(notice), std::string::npos);
+  const Result fits = runBinary("run " + scene.string() + " --out " + out.string() + " --quiet --time 0.002 --threads 1");
+  EXPECT_EQ(fits.output.find("notice: --threads"), std::string::npos) << fits.output;
 }
 
 // --time reaches the scene as the very number given: std::to_string's six decimals made
