@@ -276,7 +276,7 @@ Pending pendingPoint(const Sweep& sw, const SweepPoint& p) {
 // sweep --reanalyse: every finished point with a checkpoint gets its summary.json and analyses
 // again from this build (`vibrobed run --reanalyse`), then results.csv and the diagram
 int reanalysePoints(const Sweep& sw) {
-  std::vector<Pending> todo;
+  std::vector<Pending> toRewrite;
   int notDone = 0, noCheckpoint = 0, unstable = 0;
   for (const SweepPoint& p : sw.points) {
     if (sw.opt.point >= 0 && p.index != sw.opt.point) continue;
@@ -284,13 +284,13 @@ int reanalysePoints(const Sweep& sw) {
     if (!pointIsDone(sw, p)) ++notDone;
     else if (!fs::exists(dir + "/checkpoint.bin")) ++noCheckpoint;
     else if (jsonValue(readTextFile(dir + "/summary.json"), "status") == "unstable") ++unstable;  // not the run's analyses
-    else todo.push_back({p.index, Start::Reanalyse});
+    else toRewrite.push_back({p.index, Start::Reanalyse});
   }
   std::fprintf(stderr,
                "sweep: reanalysing %zu points from their checkpoints; kept as they are: %d without a checkpoint (run "
                "with --checkpoint-every to keep one), %d unstable; %d not done (rerun without --reanalyse)\n",
-               todo.size(), noCheckpoint, unstable, notDone);
-  const bool ran = runPoints(sw, todo);
+               toRewrite.size(), noCheckpoint, unstable, notDone);
+  const bool ran = runPoints(sw, toRewrite);
   if (gStopSignal) return 130;
   if (!ran) return 2;
   if (sw.opt.point >= 0) return notDone == 0 ? 0 : 1;
