@@ -265,8 +265,7 @@ int runHeadless(const RunOptions& opt) {
   }
   if (const int cores = omp_get_num_procs(); opt.threads > cores)
     compiled.notices.push_back("--threads " + std::to_string(opt.threads) + " on " + std::to_string(cores) +
-                               " cores: threads that share a core wait for each other at every parallel step (a "
-                               "2-thread run beside a 1-thread one on 2 cores ran 5.6 times slower); --threads " +
+                               " cores: " + kSharedCoresCost + "; --threads " +
                                std::to_string(cores) + " is the most this machine runs at full speed");
   for (const std::string& n : compiled.notices) std::fprintf(stderr, "vibrobed: notice: %s\n", n.c_str());
   std::fprintf(stderr, "vibrobed run %s: %d particles, dt = %.4g s (K_N = %.3g), %d sub-steps per DT, %s\n",

@@ -57,5 +57,9 @@ void writeFileAtomically(const std::string& path, const std::string& text);
 // "time.end=T" for --time T: all 17 digits, so that the scene gets the very number asked for
 // (std::to_string kept 6 decimals: --time 4e-7 became 0, 0.0123456789 became 0.012346)
 std::string endTimeOverride(double seconds);
+// Why more threads than cores is a notice (vibrobed run --threads, sweep --jobs x --threads-per-job)
+inline constexpr const char* kSharedCoresCost =
+    "threads that share a core wait for each other at every parallel step (the 2-thread S4 reference beside a "
+    "1-thread run on 2 cores ran about 4.5 times slower)";
 
 }  // namespace vibrobed::app

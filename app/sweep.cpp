@@ -329,10 +329,8 @@ int runSweep(const SweepOptions& opt) {
   const int atOnce = std::min<int>(opt.jobs, int(pending.size())), cores = omp_get_num_procs();
   if (opt.threadsPerJob > 1 && atOnce * opt.threadsPerJob > cores)
     std::fprintf(stderr,
-                 "sweep: notice: %d points of %d threads at once on %d cores: the threads of a run that shares the "
-                 "cores wait for each other at every parallel step (a 2-thread run beside a 1-thread one on 2 cores "
-                 "ran 5.6 times slower); --jobs %d keeps them apart\n",
-                 atOnce, opt.threadsPerJob, cores, std::max(1, cores / opt.threadsPerJob));
+                 "sweep: notice: %d points of %d threads at once on %d cores: %s; --jobs %d keeps them apart\n", atOnce,
+                 opt.threadsPerJob, cores, kSharedCoresCost, std::max(1, cores / opt.threadsPerJob));
   std::fprintf(stderr, "sweep: %zu points, %zu done, %zu to run (%d from their checkpoints), %d at once\n", sw.points.size(),
                sw.points.size() - pending.size(), pending.size(), fromCheckpoint, opt.jobs);
   const bool ran = runPoints(sw, pending);

@@ -40,7 +40,7 @@ struct Point {
 // runs the points (nice, one thread each unless a point says otherwise): the one-thread points all
 // at once, then each point of more threads alone. Beside another run on the 2 cores, the threads of
 // one run wait for each other at every parallel step: in session 18 the 2-thread S4 reference ran
-// its first 0.06 s 5.6 times slower beside the one-thread S4-small run than alone. Returns their
+// about 4.5 times slower beside the one-thread S4-small run than alone. Returns their
 // summary.json texts.
 std::vector<std::string> runSeries(const std::string& series, const std::string& preset, const std::string& common,
                                    const std::vector<Point>& points) {
