@@ -65,15 +65,24 @@ struct Progress {
 };
 
 // SIGINT / SIGTERM: finish the step, write the checkpoint (if the run keeps one), the summary and the
-// analyses so far, stop. A second signal while that runs ends the process at once.
+// analyses so far, stop. A second one of these while that runs ends the process at once.
 volatile std::sig_atomic_t gStopSignal = 0;
+volatile std::sig_atomic_t gStopSignalsSeen = 0;  // SIGINT / SIGTERM only
 extern "C" void onStopSignal(int signal) {
-  if (gStopSignal != 0) {
+  if (gStopSignalsSeen != 0) {
     std::signal(signal, SIG_DFL);
     std::raise(signal);
     return;
   }
-  gStopSignal = signal;
+  gStopSignalsSeen = 1;
+  gStopSignal = signal;  // named in the diagnosis rather than a sweep's SIGUSR1
+}
+// SIGUSR1: the same stop, but it never counts towards the second signal that ends the process at
+// once, before or after a SIGINT / SIGTERM (a run of several threads may handle two signals in
+// either order). A sweep sends it to its points when it stops: on a terminal's Ctrl-C, or Slurm's
+// SIGTERM to every process of a job step, the points have had their own signal as well.
+extern "C" void onStopRequest(int signal) {
+  if (gStopSignal == 0) gStopSignal = signal;
 }
 
 // What one segment of a run (one process) did, for summary.json.
@@ -311,8 +320,10 @@ int runHeadless(const RunOptions& opt) {
     checkpointSeconds += wall() - begin;
   };
   gStopSignal = 0;
+  gStopSignalsSeen = 0;
   std::signal(SIGINT, onStopSignal);
   std::signal(SIGTERM, onStopSignal);
+  std::signal(SIGUSR1, onStopRequest);
   try {
     while (state.time < model.endTime - eps) {
       if (frames.wantsFrameAt(state.time)) frames.capture(model, state);
@@ -331,7 +342,7 @@ int runHeadless(const RunOptions& opt) {
         }
         if (stopSignal != 0) {
           status = "interrupted";
-          diagnosis = std::string("stopped by ") + (stopSignal == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
+          diagnosis = std::string("stopped by ") + (stopSignal == SIGINT ? "SIGINT" : stopSignal == SIGTERM ? "SIGTERM" : "SIGUSR1") + " at t = " +
                       std::to_string(state.time) + " s; " +
                       (checkpointing ? "continue with --resume" : "no checkpoint (--checkpoint-every S makes a run resumable)");
           exitCode = 128 + stopSignal;
@@ -366,6 +377,7 @@ int runHeadless(const RunOptions& opt) {
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGUSR1, SIG_DFL);
   const double seconds = wall();
   if (!opt.quiet) progressLine.show(state.time, startTime, model.endTime, seconds, true);
   if (!frames.finish() && exitCode == 0) exitCode = 1;
@@ -398,7 +410,7 @@ void registerRunCommand(CLI::App& root, int& exitCode) {
   cmd->add_option("--threads", opt->threads, "OpenMP threads")->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
   cmd->add_option("--checkpoint-every", opt->checkpointEvery,
-                  "Write OUT/checkpoint.bin every S simulated seconds, at the end and on SIGINT/SIGTERM")
+                  "Write OUT/checkpoint.bin every S simulated seconds, at the end and on SIGINT/SIGTERM/SIGUSR1")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--resume", opt->resume,
                 "Continue from OUT/checkpoint.bin (same scene and --set; --time may be later, --threads may differ)");

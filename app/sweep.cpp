@@ -216,8 +216,13 @@ bool runPoints(const Sweep& sw, const std::vector<Pending>& pending) {
     running.erase(it);
   }
   if (!gStopSignal) return !sceneError;
-  for (const auto& [pid, what] : running) kill(pid, SIGTERM);
-  for (const auto& [pid, what] : running) waitpid(pid, nullptr, 0);
+  // SIGUSR1, not the signal itself: a point that has had the signal too (the terminal's Ctrl-C
+  // reaches the whole process group) would take a second one as "end at once", losing the
+  // checkpoint and summary of its stop
+  for (const auto& [pid, what] : running) kill(pid, SIGUSR1);
+  for (const auto& [pid, what] : running)
+    while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+    }  // a second Ctrl-C reaches the points themselves and ends them at once
   std::fprintf(stderr, "sweep: stopped by signal %d; rerun the same command to resume%s\n", int(gStopSignal),
                sw.opt.checkpointEvery > 0 ? " (the running points from the checkpoints they wrote on stopping)" : "");
   return false;

@@ -208,8 +208,9 @@ TEST(CheckpointRun, ResumedProgressCountsOnlyThisSegment) {
 }
 
 // starts `vibrobed run` on the test bed into OUT (with --checkpoint-every EVERY unless empty), sends
-// SIGTERM once the run (t >= 0) has begun and returns the wait status
-int runAndSigterm(const fs::path& out, const char* every) {
+// SIGTERM (or the given signals, one after the other) once the run (t >= 0) has begun and returns
+// the wait status
+int runAndSigterm(const fs::path& out, const char* every, const std::vector<int>& signals = {SIGTERM}) {
   fs::remove_all(out);
   fs::create_directories(out);
   const std::string scene = sceneFile().string(), outDir = out.string();
@@ -227,7 +228,7 @@ int runAndSigterm(const fs::path& out, const char* every) {
   const auto start = std::chrono::steady_clock::now();
   while (countRows(readFile(out / "stats.csv")) < 2 && std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  kill(pid, SIGTERM);
+  for (int signal : signals) kill(pid, signal);
   int status = 0;
   waitpid(pid, &status, 0);
   std::printf("%s", readFile(out / "first.log").c_str());
@@ -255,6 +256,25 @@ TEST(CheckpointRun, SigtermWritesACheckpointAndResumeFinishesTheRun) {
   std::printf("%s", r.output.c_str());
   ASSERT_EQ(r.exitCode, 0);
   expectSameOutputs(out);
+}
+
+// SIGUSR1 (what a sweep sends its points) asks for the same stop but is never the second signal
+// that ends a run at once, before or after a SIGTERM; the diagnosis names the SIGTERM
+TEST(CheckpointRun, Sigusr1AndSigtermStopOnce) {
+  for (const std::vector<int>& order : {std::vector<int>{SIGUSR1, SIGTERM}, std::vector<int>{SIGTERM, SIGUSR1}}) {
+    const fs::path out = kDir / ("sigusr1_" + std::to_string(order[0]));
+    const int status = runAndSigterm(out, "1", order);
+    ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status) << " instead of stopping (first " << order[0] << ")";
+    EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+    const std::string json = readFile(out / "summary.json");
+    EXPECT_NE(json.find("\"status\": \"interrupted\""), std::string::npos) << json;
+    EXPECT_NE(json.find("stopped by SIGTERM"), std::string::npos) << json;
+  }
+  const fs::path out = kDir / "sigusr1_alone";
+  const int status = runAndSigterm(out, "1", {SIGUSR1, SIGUSR1});
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGUSR1);
+  EXPECT_NE(readFile(out / "summary.json").find("stopped by SIGUSR1"), std::string::npos);
 }
 
 // without --checkpoint-every a stopped run still ends with complete files and a summary

@@ -55,6 +55,39 @@ int lines(const std::string& s) {
   return n;
 }
 
+// Starts `vibrobed ARGS` (a sweep writing into OUT), and once point 0 has written its first
+// checkpoint, stops it: with SIGTERM to the sweep alone (kill PID, Slurm's scancel of a job
+// step), or with SIGINT to the sweep's whole process group as a terminal's Ctrl-C does. Returns
+// the sweep's exit code and output.
+Result stopSweepDuringPoint0(const std::string& args, const fs::path& out, bool ctrlC) {
+  fs::create_directories(kDir);
+  const fs::path log = kDir / "stopped.log";
+  const pid_t pid = fork();
+  if (pid < 0) return {-1, "fork failed"};
+  if (pid == 0) {
+    if (ctrlC) setpgid(0, 0);  // a group of its own, like a shell's foreground job
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
+    std::vector<std::string> words = {"vibrobed"};
+    std::istringstream in(args);
+    for (std::string w; in >> w;) words.push_back(w);
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    execv(VIBROBED_BINARY, argv.data());
+    _exit(127);
+  }
+  if (ctrlC) setpgid(pid, pid);  // either side may get there first
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(out / "point_0" / "checkpoint.bin") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  if (ctrlC) kill(-pid, SIGINT);  // the sweep and its running point both get it
+  else kill(pid, SIGTERM);        // the sweep passes it on to its running point
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), readTextFile(log.string())};
+}
+
 // 200 particles, a few ms: each point runs in well under a second
 const char* kTiny = R"(
 [scene]
@@ -262,30 +295,9 @@ TEST(Sweep, CheckpointedPointsResumeRunOnAndReanalyse) {
   fs::remove_all(out);
   fs::remove_all(reference);
   const std::string grid = "--vary gamma=2,3 --jobs 1 --checkpoint-every 0.05 --out " + out.string();
-  const fs::path log = kDir / "stopped.log";
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
-    const std::string args = "sweep " + scene.string() + " --time 0.3 " + grid;
-    std::vector<std::string> words = {"vibrobed"};
-    std::istringstream in(args);
-    for (std::string w; in >> w;) words.push_back(w);
-    std::vector<char*> argv;
-    for (std::string& w : words) argv.push_back(w.data());
-    argv.push_back(nullptr);
-    execv(VIBROBED_BINARY, argv.data());
-    _exit(127);
-  }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (!fs::exists(out / "point_0" / "checkpoint.bin") && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  kill(pid, SIGTERM);  // the sweep passes it on to its running point
-  int status = 0;
-  waitpid(pid, &status, 0);
-  std::printf("%s", readTextFile(log.string()).c_str());
-  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const Result stoppedRun = stopSweepDuringPoint0("sweep " + scene.string() + " --time 0.3 " + grid, out, false);
+  std::printf("%s", stoppedRun.output.c_str());
+  EXPECT_EQ(stoppedRun.exitCode, 130);
   const std::string stopped = readTextFile((out / "point_0" / "summary.json").string());
   ASSERT_EQ(jsonValue(stopped, "status"), "interrupted") << "point 0 ended before the stop";
   std::printf("point 0 stopped at t = %s s\n", jsonValue(stopped, "simulated_time").value_or("?").c_str());
@@ -348,6 +360,34 @@ TEST(Sweep, CheckpointedPointsResumeRunOnAndReanalyse) {
   EXPECT_EQ(shorter.exitCode, 0);
   EXPECT_NE(shorter.output.find("is past the end time"), std::string::npos);
   EXPECT_NE(shorter.output.find("(0 from their checkpoints)"), std::string::npos);
+}
+
+// Ctrl-C on a terminal signals the sweep and its points at once. The sweep's own request to stop
+// must not count as the second signal that makes a point end at once: each point stops at the
+// step it was in, with its checkpoint there, and a rerun resumes it from that time.
+TEST(Sweep, CtrlCStopsEachPointOnceAtItsCheckpoint) {
+  const fs::path scene = writeScene("tiny.toml", kTiny);
+  const fs::path out = kDir / "ctrl_c";
+  fs::remove_all(out);
+  const std::string command = "sweep " + scene.string() + " --time 0.3 --vary gamma=2,3 --jobs 2 --checkpoint-every 0.05 --out " + out.string();
+  const Result stopped = stopSweepDuringPoint0(command, out, true);
+  std::printf("%s", stopped.output.c_str());
+  EXPECT_EQ(stopped.exitCode, 130);
+  std::vector<std::string> stopTimes;
+  for (int k = 0; k < 2; ++k) {
+    const std::string s = readTextFile((out / ("point_" + std::to_string(k)) / "summary.json").string());
+    std::printf("point %d: status %s, t = %s s, %s\n", k, jsonValue(s, "status").value_or("none (no summary)").c_str(),
+                jsonValue(s, "simulated_time").value_or("?").c_str(), jsonValue(s, "diagnosis").value_or("").c_str());
+    EXPECT_EQ(jsonValue(s, "status"), "interrupted") << "point " << k << " was ended at once, without its summary";
+    stopTimes.push_back(jsonValue(s, "simulated_time").value_or("none"));
+  }
+  const Result resumed = runBinary(command);
+  std::printf("%s", resumed.output.c_str());
+  ASSERT_EQ(resumed.exitCode, 0);
+  EXPECT_NE(resumed.output.find("2 to run (2 from their checkpoints)"), std::string::npos);
+  for (int k = 0; k < 2; ++k)
+    EXPECT_EQ(jsonValue(readTextFile((out / ("point_" + std::to_string(k)) / "summary.json").string()), "resumed_from"), stopTimes[k])
+        << "point " << k << " did not resume from where it stopped";
 }
 
 }  // namespace
