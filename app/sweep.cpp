@@ -220,9 +220,9 @@ bool runPoints(const Sweep& sw, const std::vector<Pending>& pending) {
   // reaches the whole process group) would take a second one as "end at once", losing the
   // checkpoint and summary of its stop
   for (const auto& [pid, what] : running) kill(pid, SIGUSR1);
+  // (a second Ctrl-C interrupts the wait; it reaches the points too, and they end at once)
   for (const auto& [pid, what] : running)
-    while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
-    }  // a second Ctrl-C reaches the points themselves and ends them at once
+    while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) continue;
   std::fprintf(stderr, "sweep: stopped by signal %d; rerun the same command to resume%s\n", int(gStopSignal),
                sw.opt.checkpointEvery > 0 ? " (the running points from the checkpoints they wrote on stopping)" : "");
   return false;

@@ -103,7 +103,7 @@ int depositParticles(const Model& model, const PackingOptions& options, State& s
       // cannot reach z (p.z + reachMax <= z) ends the column, and once z reaches bestZ this spot
       // has lost. Both skip only particles that cannot change the outcome: the same packing as
       // reading every particle of the nine columns, in time linear in the particles instead of
-      // quadratic (the 1.3 million beads of the impact preset: hours before, 2 min after).
+      // quadratic (the 1.3 million beads of the impact preset: more than 10 min before, 15 s after).
       int order[9], nOrder = 0;
       double d2[9];
       for (int dj = -1; dj <= 1; ++dj)
