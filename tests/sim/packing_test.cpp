@@ -4,11 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
+
+#include <time.h>
 
 #include "support/fixture.h"
 
@@ -117,6 +118,13 @@ void expectSamePacking(const sim::Model& model, const sim::PackingOptions& optio
   EXPECT_EQ(differ, 0) << what;
 }
 
+// CPU time of this thread: other tests sharing the cores do not change it
+double threadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
 sim::PackingOptions wholeBox(const sim::Model& m) {
   sim::PackingOptions o;
   o.regionHi = m.box.size;
@@ -161,15 +169,17 @@ TEST(Packing, DepositTimeIsLinearInTheParticles) {
     c.model.species[1].count = counts[k];
     c.model.species[1].radius = c.model.species[1].radiusMin = c.model.species[1].radiusMax = 0.25e-3;
     sim::State state;
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = threadSeconds();
     EXPECT_EQ(sim::depositParticles(c.model, wholeBox(c.model), state), 0);
-    seconds[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    seconds[k] = threadSeconds() - t0;
     double top = 0;
     for (int i = 0; i < state.nParticles; ++i) top = std::max(top, state.position[i].z);
-    std::printf("%d beads of r = 0.25 mm in 12 x 2 mm: deposited in %.3f s, %.3g beads/s, bed top %.3f m\n", counts[k],
+    std::printf("%d beads of r = 0.25 mm in 12 x 2 mm: deposited in %.3f s of CPU, %.3g beads/s, bed top %.3f m\n", counts[k],
                 seconds[k], counts[k] / seconds[k], top);
   }
-  // eight times the beads: about eight times the time when linear, 64 times when quadratic
+  // eight times the beads: about eight times the time when linear, 64 times when quadratic. Measured
+  // 12-16 on cores shared with four other runs (the CPU time per bead varied up to 2.4-fold between
+  // sizes there, from the caches the other runs share); the bound lies between that and 64.
   std::printf("time ratio for 8 x the beads: %.2f (linear 8, quadratic 64)\n", seconds[1] / seconds[0]);
-  EXPECT_LT(seconds[1] / seconds[0], 24.0);
+  EXPECT_LT(seconds[1] / seconds[0], 32.0);
 }
