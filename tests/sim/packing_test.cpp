@@ -102,8 +102,8 @@ count = %d
   return buf;
 }
 
-// the deposit and the plain search from the same model and starting particles; true when every
-// particle lands at the same place
+// the deposit and the plain search from the same model and starting particles: expects every
+// particle at the same place
 void expectSamePacking(const sim::Model& model, const sim::PackingOptions& options, const sim::State& start, const char* what) {
   sim::State fast = start, plain = start;
   const int failedFast = sim::depositParticles(model, options, fast), failedPlain = plainDeposit(model, options, plain);
@@ -160,7 +160,7 @@ TEST(Packing, SameAsReadingEveryParticleOfTheColumns) {
 
 // 200,000 beads in a pseudo-2-D box 24 columns wide, 4 deep: the plain search read every bead of
 // a spot's columns (about 19,000 at the end) for each of the 32 spots; the impact preset's 1.3
-// million beads took hours to deposit that way. Reading from the top it is linear: seconds.
+// million beads had not finished after 10 minutes that way. Reading from the top it is linear.
 TEST(Packing, DepositTimeIsLinearInTheParticles) {
   double seconds[2];
   const int counts[2] = {25000, 200000};
