@@ -172,7 +172,7 @@ TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
 // S6 in 53 mm width with 19,500 beads (a third of the thesis's 150 mm and 156,000 beads; the bed's
 // top at 7.1 cm at t = 0), 9 s with the last 8 s averaged at 25 Hz (200 fields; thesis: 16 s, 400
 // fields), one thread per point; 59-79 min of wall time per point by hand with two to four runs
-// sharing the 2 cores (docs/validation.md). The box is 20 cm high: when the gas starts, the
+// sharing the 2 cores; under ctest (session 19) 2 h 32 min with the four at once (docs/validation.md). The box is 20 cm high: when the gas starts, the
 // bed rises as a plug to 13 cm before it breaks up; under a lid at 10.6 cm (twice the bed height,
 // as in the thesis) the plug stayed pinned there without vibration, held up by the gas at 1.5 u_mf.
 // By hand in this box (session 12): 0.0852 / 0.0967 / 0.0999 / 0.1015 m/s, rising. The jackknife
