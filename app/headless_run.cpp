@@ -377,7 +377,7 @@ int runHeadless(const RunOptions& opt) {
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  std::signal(SIGUSR1, SIG_DFL);
+  std::signal(SIGUSR1, SIG_IGN);  // a sweep's stop request arriving now must not kill the run before its summary
   const double seconds = wall();
   if (!opt.quiet) progressLine.show(state.time, startTime, model.endTime, seconds, true);
   if (!frames.finish() && exitCode == 0) exitCode = 1;
