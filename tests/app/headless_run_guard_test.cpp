@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "support/run_binary.h"
+#include "support/temp_folders.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -27,8 +28,15 @@ using vibrobed::test::readFile;
 
 Result runBinary(const std::string& args) { return vibrobed::test::runBinary(args, "guard_test"); }
 
+// one folder per process: ctest runs the tests of this file as parallel processes, and two of
+// them writing the same scene file at once read it half-written
+const std::string kFolder = "vibrobed_guard_test_" + std::to_string(::getpid());
+const fs::path kDir = fs::temp_directory_path() / kFolder;
+
 fs::path writeScene(const std::string& name, const std::string& text) {
-  return vibrobed::test::writeScene("vibrobed_guard_test", name, text);
+  static const bool removedAtExit = (vibrobed::test::tempFolders().paths.push_back(kDir), true);
+  (void)removedAtExit;
+  return vibrobed::test::writeScene(kFolder, name, text);
 }
 
 // a NaN or an infinity as printf / iostreams would write it
@@ -59,7 +67,7 @@ interval = 0.001
 
 TEST(HeadlessRunGuard, InstabilityLeavesCompleteFilesWithoutNaN) {
   const fs::path scene = writeScene("hard.toml", kHard);
-  const fs::path out = fs::temp_directory_path() / "vibrobed_guard_test" / "hard";
+  const fs::path out = kDir / "hard";
   fs::remove_all(out);
   const Result r = runBinary("run " + scene.string() + " --out " + out.string() + " --quiet --time 0.1");
   std::printf("%s", r.output.c_str());
@@ -91,7 +99,7 @@ TEST(HeadlessRunGuard, InstabilityLeavesCompleteFilesWithoutNaN) {
 
 TEST(HeadlessRunGuard, UnsafeGasStepIsRefusedBeforeStepping) {
   const fs::path scene = writeScene("thin.toml", std::string(kHard) + "[check]\nmax_overlap = 0.5\n");
-  const fs::path out = fs::temp_directory_path() / "vibrobed_guard_test" / "thin";
+  const fs::path out = kDir / "thin";
   fs::remove_all(out);
   const Result r = runBinary("run " + scene.string() + " --set gas.pressure=1013 --set gas.time_step=2.5e-5 --out " +
                              out.string() + " --quiet --time 0.01");

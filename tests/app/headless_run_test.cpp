@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "support/run_binary.h"
+#include "support/temp_folders.h"
 
 #include "app/run_output.h"
 
@@ -26,8 +27,15 @@ using vibrobed::test::readFile;
 
 Result runBinary(const std::string& args) { return vibrobed::test::runBinary(args, "run_test"); }
 
+// one folder per process: ctest runs the tests of this file as parallel processes, and two of
+// them writing the same scene file at once read it half-written
+const std::string kFolder = "vibrobed_run_test_" + std::to_string(::getpid());
+const fs::path kDir = fs::temp_directory_path() / kFolder;
+
 fs::path writeScene(const std::string& name, const std::string& text) {
-  return vibrobed::test::writeScene("vibrobed_run_test", name, text);
+  static const bool removedAtExit = (vibrobed::test::tempFolders().paths.push_back(kDir), true);
+  (void)removedAtExit;
+  return vibrobed::test::writeScene(kFolder, name, text);
 }
 
 const char* kSmall = R"(
@@ -58,7 +66,7 @@ interval = 0.002
 
 TEST(HeadlessRun, WritesStatsAndSummary) {
   const fs::path scene = writeScene("tiny.toml", kSmall);
-  const fs::path out = fs::temp_directory_path() / "vibrobed_run_test" / "out";
+  const fs::path out = kDir / "out";
   fs::remove_all(out);
   const Result r = runBinary("run " + scene.string() + " --out " + out.string() + " --quiet --set contact.friction=0.2");
   std::printf("%s", r.output.c_str());
@@ -82,7 +90,7 @@ TEST(HeadlessRun, WritesStatsAndSummary) {
 // rewrite the line in place on a terminal
 TEST(HeadlessRun, ProgressIntoAFileIsWholeLines) {
   const fs::path scene = writeScene("tiny.toml", kSmall);
-  const fs::path out = fs::temp_directory_path() / "vibrobed_run_test" / "progress";
+  const fs::path out = kDir / "progress";
   fs::remove_all(out);
   const Result r = runBinary("run " + scene.string() + " --out " + out.string() + " --set packing.settle_time=0.004");
   std::printf("%s", r.output.c_str());
@@ -96,7 +104,7 @@ TEST(HeadlessRun, ProgressIntoAFileIsWholeLines) {
 // More threads than cores is said before stepping, on stderr and in summary.json's notices
 TEST(HeadlessRun, MoreThreadsThanCoresIsANotice) {
   const fs::path scene = writeScene("tiny.toml", kSmall);
-  const fs::path out = fs::temp_directory_path() / "vibrobed_run_test" / "threads";
+  const fs::path out = kDir / "threads";
   fs::remove_all(out);
   const int threads = omp_get_num_procs() + 1;
   const Result r = runBinary("run " + scene.string() + " --out " + out.string() + " --quiet --time 0.002 --threads " +
@@ -132,7 +140,7 @@ TEST(HeadlessRun, SceneErrorNamesKeyAndLine) {
 TEST(HeadlessRun, UnstableRunStopsWithDiagnosisAndCompleteFiles) {
   // springs far too soft for the weight: the overlap passes 5 % of d while settling
   const fs::path scene = writeScene("soft.toml", std::string(kSmall) + "[contact]\nnormal_stiffness = 1e-3\n");
-  const fs::path out = fs::temp_directory_path() / "vibrobed_run_test" / "soft";
+  const fs::path out = kDir / "soft";
   fs::remove_all(out);
   const Result r = runBinary("run " + scene.string() + " --out " + out.string() + " --quiet --time 0.5");
   std::printf("%s", r.output.c_str());

@@ -469,6 +469,34 @@ void windowsPerSecond(const Pair& pair, int window, int threads, double* wall, d
   *cpu = windows / bestCpu;
 }
 
+// the peak fits' rates on 1 thread, windows per second of this thread's CPU time, best of 15
+// rounds that run each fit once in turn: a slow spell of other tenants (or of the other hyperthread
+// of a shared core, which slows CPU time too) then stretches every fit's round alike, where fits
+// timed one after the other read ratios off by 1.7x (a fresh-clone suite read 0.60 for the 2-D fit
+// at 64 px, side by side 0.9-1.0)
+std::vector<double> peakFitRates(const Pair& pair, int window, const std::vector<PeakFit>& fits) {
+  omp_set_num_threads(1);
+  std::vector<PivOptions> opts;
+  for (PeakFit fit : fits) {
+    PivOptions o = options(window, window / 4, 1);
+    o.peakFit = fit;
+    o.medianThreshold = 0;
+    computePiv(pair.a, pair.b, o);  // warm-up, not timed
+    opts.push_back(o);
+  }
+  std::vector<double> best(fits.size(), 1e30);
+  size_t windows = 0;
+  for (int rep = 0; rep < 15; ++rep)
+    for (size_t i = 0; i < fits.size(); ++i) {
+      double wall, cpu;
+      windows = bestPivTimes(pair, opts[i], 1, CLOCK_THREAD_CPUTIME_ID, &wall, &cpu);
+      best[i] = std::min(best[i], cpu);
+    }
+  std::vector<double> rates;
+  for (double t : best) rates.push_back(windows / t);
+  return rates;
+}
+
 TEST(Piv, SpeedWindowsPerSecond) {
   const Pair pair = makePair(Seeding::Small, 768, 768, uniform(3.2, 1.4), 11);
   const int threads = std::min(2, omp_get_num_procs());
@@ -479,18 +507,17 @@ TEST(Piv, SpeedWindowsPerSecond) {
     std::printf("[speed] %dx%d single pass: %.0f windows/s per CPU-second on 1 thread (%.0f wall), "
                 "%.0f wall on %d threads\n",
                 window, window, cpu1, wall1, wall2, threads);
-    if (window == 32) { EXPECT_GE(cpu1, 20000.0); }
-    double wallC, cpuC;
-    windowsPerSecond(pair, window, 1, &wallC, &cpuC, PeakFit::Centroid);
-    std::printf("[speed] %dx%d single pass, centroid peak: %.0f windows/s per CPU-second on 1 thread (%.2f of the "
-                "Gaussian fit's)\n", window, window, cpuC, cpuC / cpu1);
+    const std::vector<double> r =
+        peakFitRates(pair, window, {PeakFit::Gaussian, PeakFit::Centroid, PeakFit::Gaussian2D});
+    std::printf("[speed] %dx%d single pass, fits in turn: Gaussian %.0f, centroid %.0f (%.2f of the Gaussian "
+                "fit's), 2-D fit %.0f (%.2f) windows/s per CPU-second on 1 thread\n",
+                window, window, r[0], r[1], r[1] / r[0], r[2], r[2] / r[0]);
+    // the 20,000: the best of the 30 Gaussian passes above (the machine's own rate drifts
+    // over tens of seconds, 20,900-41,500 on quiet cores)
+    if (window == 32) { EXPECT_GE(std::max(cpu1, r[0]), 20000.0); }
     // the option costs at most ~40 % more per window (measured 0.94-1.34 of the Gaussian rate side by side)
-    EXPECT_GE(cpuC, 0.7 * cpu1) << window;
-    double wall2d, cpu2d;
-    windowsPerSecond(pair, window, 1, &wall2d, &cpu2d, PeakFit::Gaussian2D);
-    std::printf("[speed] %dx%d single pass, 2-D fit: %.0f windows/s per CPU-second on 1 thread (%.2f of the "
-                "3-point fits')\n", window, window, cpu2d, cpu2d / cpu1);
-    EXPECT_GE(cpu2d, 0.7 * cpu1) << window;  // nine logarithms per window against the FFTs
+    EXPECT_GE(r[1], 0.7 * r[0]) << window;
+    EXPECT_GE(r[2], 0.7 * r[0]) << window;  // nine logarithms per window against the FFTs
   }
   omp_set_num_threads(omp_get_num_procs());
 }
