@@ -198,11 +198,12 @@ void statsPanel(GuiSession& s) {
   const auto plot = [](const char* label, const Series& series) {
     char overlay[48];
     std::snprintf(overlay, sizeof overlay, "%.3f", series.values.empty() ? 0.0f : series.values.back());
-    ImGui::TextUnformatted(label);
+    ImGui::TextWrapped("%s", label);
     ImGui::PlotLines((std::string("##") + label).c_str(), series.values.data(), int(series.values.size()), 0, overlay,
                      FLT_MAX, FLT_MAX, {ImGui::GetContentRegionAvail().x, 60});
   };
-  plot("h_rel = <h> bronze - <h> glass [mm]", s.hRel);
+  const HeightPair heights = heightPair(s.model);
+  if (heights.upper >= 0) plot(heights.label.c_str(), s.hRel);
   plot("bed height (top 5 %) [mm]", s.bedHeight);
   plot("gap between bed and plate [mm]", s.gap);
   if (!s.temperatureRatio.values.empty()) {  // granular temperatures, bed_stats.h: 1 equal, m_l / m_d equipartition

@@ -166,10 +166,30 @@ void GuiSession::advance() {
   if (lastStepWall > 0 && state.time > t0) simPerWall = 0.9 * simPerWall + 0.1 * (state.time - t0) / lastStepWall;
 }
 
+HeightPair heightPair(const sim::Model& model) {
+  HeightPair p;
+  if (sim::hasTwoDensities(model)) {
+    p.upper = sim::densestSpecies(model);
+    p.lower = sim::lightestSpecies(model);
+    p.label = "h_rel = <h> " + model.species[p.upper].name + " - <h> " + model.species[p.lower].name + " [mm]";
+    return p;
+  }
+  for (int s = 0; s < model.nSpecies; ++s) {
+    if (model.isIntruder(s) || model.species[s].count == 0) continue;
+    if (p.upper < 0 || model.species[s].radius > model.species[p.upper].radius) p.upper = s;
+    if (p.lower < 0 || model.species[s].radius < model.species[p.lower].radius) p.lower = s;
+  }
+  if (p.upper < 0 || p.upper == p.lower) return HeightPair{};
+  p.label = "<h> " + model.species[p.upper].name + " - <h> " + model.species[p.lower].name +
+            " [mm] (one density: larger - smaller)";
+  return p;
+}
+
 void GuiSession::sample() {
   const bool twoDensities = sim::hasTwoDensities(model);
   const sim::BedStats b = sim::computeBedStats(model, state, twoDensities);
-  hRel.push(float(b.hRel * 1e3));
+  const HeightPair pair = heightPair(model);
+  if (pair.upper >= 0) hRel.push(float((b.meanHeight[pair.upper] - b.meanHeight[pair.lower]) * 1e3));
   if (twoDensities) temperatureRatio.push(float(b.temperatureRatioLocal));
   bedHeight.push(float(b.bedHeight * 1e3));
   gap.push(float(b.bedBottom * 1e3));

@@ -27,6 +27,15 @@ struct GuiOptions {
   std::string demoOut = "out/demo";
 };
 
+// The two bed species the GUI's height plot compares, <h> upper - <h> lower: the densest and the
+// lightest (h_rel, eq. 4.1, as in stats.csv); with one density the largest and the smallest
+// (size segregation, e.g. the S5 red/blue beads); {-1, -1} with one bed species (no plot).
+struct HeightPair {
+  int upper = -1, lower = -1;
+  std::string label;  // names both species, [mm]
+};
+HeightPair heightPair(const sim::Model& model);
+
 // A rolling series for ImGui::PlotLines.
 struct Series {
   std::vector<float> values;

@@ -109,3 +109,41 @@ TEST(GuiState, LoadsARunCheckpointAndRefusesAnotherScene) {
   EXPECT_EQ(other.state.time, t);
   EXPECT_EQ(other.state.nParticles, 350);
 }
+
+// The height plot names the species it compares: bronze/glass by density (h_rel), the S5 red/blue
+// beads of one density by size, and nothing for a one-species bed (it used to read "bronze - glass"
+// for every scene, a flat 0 for one density).
+TEST(GuiState, HeightPlotNamesItsSpecies) {
+  sim::Model m;
+  const auto add = [&m](const std::string& name, double density, double radius, int count) {
+    sim::Species s;
+    s.name = name;
+    s.density = density;
+    s.radius = radius;
+    s.count = count;
+    m.species.push_back(s);
+    m.nSpecies = int(m.species.size());
+  };
+  add("glass", 2525, 55e-6, 300);
+  add("bronze", 8900, 55e-6, 100);
+  app::HeightPair p = app::heightPair(m);
+  std::printf("%s\n", p.label.c_str());
+  EXPECT_EQ(p.upper, 1);
+  EXPECT_EQ(p.lower, 0);
+  EXPECT_EQ(p.label, "h_rel = <h> bronze - <h> glass [mm]");
+
+  m = sim::Model{};
+  add("red", 2525, 1.2365e-3, 750);
+  add("blue", 2525, 1.172e-3, 250);
+  p = app::heightPair(m);
+  std::printf("%s\n", p.label.c_str());
+  EXPECT_EQ(p.upper, 0);
+  EXPECT_EQ(p.lower, 1);
+  EXPECT_EQ(p.label, "<h> red - <h> blue [mm] (one density: larger - smaller)");
+
+  m = sim::Model{};
+  add("glass", 2525, 0.5e-3, 1000);
+  EXPECT_LT(app::heightPair(m).upper, 0);
+  add("wall beads", 2525, 0.4e-3, 0);  // glued only: no mobile bead to average
+  EXPECT_LT(app::heightPair(m).upper, 0);
+}
