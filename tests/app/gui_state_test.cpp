@@ -124,22 +124,21 @@ TEST(GuiState, HeightPlotNamesItsSpecies) {
     m.species.push_back(s);
     m.nSpecies = int(m.species.size());
   };
+  const auto expectPair = [&m](int upper, int lower, const std::string& label) {
+    const app::HeightPair p = app::heightPair(m);
+    std::printf("%s\n", p.label.c_str());
+    EXPECT_EQ(p.upper, upper);
+    EXPECT_EQ(p.lower, lower);
+    EXPECT_EQ(p.label, label);
+  };
   add("glass", 2525, 55e-6, 300);
   add("bronze", 8900, 55e-6, 100);
-  app::HeightPair p = app::heightPair(m);
-  std::printf("%s\n", p.label.c_str());
-  EXPECT_EQ(p.upper, 1);
-  EXPECT_EQ(p.lower, 0);
-  EXPECT_EQ(p.label, "h_rel = <h> bronze - <h> glass [mm]");
+  expectPair(1, 0, "h_rel = <h> bronze - <h> glass [mm]");
 
   m = sim::Model{};
   add("red", 2525, 1.2365e-3, 750);
   add("blue", 2525, 1.172e-3, 250);
-  p = app::heightPair(m);
-  std::printf("%s\n", p.label.c_str());
-  EXPECT_EQ(p.upper, 0);
-  EXPECT_EQ(p.lower, 1);
-  EXPECT_EQ(p.label, "<h> red - <h> blue [mm] (one density: larger - smaller)");
+  expectPair(0, 1, "<h> red - <h> blue [mm] (one density: larger - smaller)");
 
   m = sim::Model{};
   add("glass", 2525, 0.5e-3, 1000);
