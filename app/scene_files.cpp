@@ -28,7 +28,11 @@ std::vector<std::string> presetPaths() {
   if (!fs::exists(dir)) return out;
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".toml") out.push_back(e.path().string());
-  std::sort(out.begin(), out.end());
+  // by name, so that each preset comes before its -small variant (the paths sort "x-small.toml"
+  // before "x.toml")
+  std::sort(out.begin(), out.end(), [](const std::string& a, const std::string& b) {
+    return fs::path(a).stem().string() < fs::path(b).stem().string();
+  });
   return out;
 }
 

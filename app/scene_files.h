@@ -9,7 +9,7 @@ namespace vibrobed::app {
 
 std::string assetsDir();
 std::string resolveScenePath(const std::string& nameOrPath);  // throws SceneError if not found
-std::vector<std::string> presetPaths();                        // sorted assets/scenes/*.toml
+std::vector<std::string> presetPaths();                        // assets/scenes/*.toml by name
 // load + --set overrides + compile
 sim::Compiled loadAndCompile(const std::string& nameOrPath, const std::vector<std::string>& overrides);
 
