@@ -39,9 +39,10 @@ bool gProgressOpen = false;  // a progress line without its newline is on stderr
 // The progress line on stderr: rewritten in place every second on a terminal; into a file or a
 // pipe (a CI log, nohup) a line of its own every 30 s, so that a long run's log stays readable.
 struct Progress {
+  explicit Progress(double everySeconds) : every(everySeconds >= 0 ? everySeconds : terminal ? 1.0 : 30.0), next(every) {}
   bool terminal = isatty(fileno(stderr)) != 0;
-  double every = terminal ? 1.0 : 30.0;  // [s] of wall time between lines
-  double next = every;                   // [s] wall time of the next line
+  double every;                          // [s] of wall time between lines (--progress-every)
+  double next;                           // [s] wall time of the next line
   double wallAtStart = -1;               // [s] wall time when the run proper began (t = 0, after the settling)
 
   // t0: where this process started (a resumed run's checkpoint time); the settling before t = 0 is
@@ -51,7 +52,13 @@ struct Progress {
     const char* lead = terminal ? "\r" : "";
     const char* tail = final || !terminal ? "\n" : "";
     if (t < start) {
-      std::fprintf(stderr, "%s  settling the bed: t = %.4f s (the run starts at t = 0)   %s", lead, t, tail);
+      // the whole run's ETA at the settling's pace (the settling steps the same model)
+      const double ratio = wall > 0 ? (t - t0) / wall : 0;
+      if (ratio > 0 && end > 0)
+        std::fprintf(stderr, "%s  settling the bed: t = %.4f s (the run starts at t = 0)  ETA of the run %.0f s   %s", lead, t,
+                     (end - t) / ratio, tail);
+      else
+        std::fprintf(stderr, "%s  settling the bed: t = %.4f s (the run starts at t = 0)   %s", lead, t, tail);
     } else {
       const double done = end > 0 ? std::clamp(t / end, 0.0, 1.0) : 1.0;
       const double seconds = wall - wallAtStart;
@@ -286,7 +293,7 @@ int runHeadless(const RunOptions& opt) {
   const double startTime = state.time;  // > 0 after --resume
   auto wall = [&start]() { return std::chrono::duration<double>(Clock::now() - start).count(); };
   double& nextOutput = run.nextOutput;
-  Progress progressLine;
+  Progress progressLine(opt.progressEvery);
   if (startTime >= 0) progressLine.wallAtStart = 0;  // resumed, or nothing to settle: the run proper starts at once
   std::string status = "completed", diagnosis;
   int exitCode = 0;
@@ -409,6 +416,9 @@ void registerRunCommand(CLI::App& root, int& exitCode) {
   cmd->add_option("--out", opt->out, "Output folder (default out/<scene>)");
   cmd->add_option("--threads", opt->threads, "OpenMP threads")->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
+  cmd->add_option("--progress-every", opt->progressEvery,
+                  "Seconds of wall time between progress lines (default 1 on a terminal, 30 into a file or pipe)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--checkpoint-every", opt->checkpointEvery,
                   "Write OUT/checkpoint.bin every S simulated seconds, at the end and on SIGINT/SIGTERM/SIGUSR1")
       ->check(CLI::PositiveNumber);

@@ -15,6 +15,7 @@ struct RunOptions {
   std::string out;                   // --out, default out/<scene stem>
   int threads = 2;                   // --threads
   bool quiet = false;                // no progress line
+  double progressEvery = -1;         // --progress-every [s] of wall time; < 0: 1 on a terminal, 30 into a file
   double checkpointEvery = 0;        // --checkpoint-every [s] simulated; 0 = no checkpoints
   bool resume = false;               // --resume from <out>/checkpoint.bin
   bool reanalyse = false;            // --reanalyse: summary.json and analyses from <out>/checkpoint.bin

@@ -101,6 +101,36 @@ TEST(HeadlessRun, ProgressIntoAFileIsWholeLines) {
   EXPECT_NE(r.output.find('\n', line), std::string::npos);
 }
 
+// --progress-every sets the interval (0: a line at every step); the settling's lines give the whole
+// run's ETA at the settling's pace, so a long settle (S7's 0.2 s) does not leave a CI log without one
+TEST(HeadlessRun, ProgressEveryAndTheSettlingsEta) {
+  const fs::path scene = writeScene("tiny.toml", kSmall);
+  const fs::path out = kDir / "progress_every";
+  fs::remove_all(out);
+  const Result r = runBinary("run " + scene.string() + " --out " + out.string() +
+                             " --threads 1 --time 0.001 --set packing.settle_time=0.002 --progress-every 0");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos);
+  int settling = 0, running = 0;
+  double firstEta = -1;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("settling the bed: t = -") != std::string::npos) {
+      const size_t at = line.find("ETA of the run ");
+      if (at == std::string::npos) continue;  // the first step: no pace yet
+      ++settling;
+      if (firstEta < 0) firstEta = std::stod(line.substr(at + 15));
+    }
+    if (line.find("%  t = 0.0") != std::string::npos && line.find("ETA ") != std::string::npos) ++running;
+  }
+  std::printf("%d settling lines with an ETA (first %.0f s), %d lines of the run\n", settling, firstEta, running);
+  // 0.002 s of settling and 0.001 s of run at dt ~1e-6 s: hundreds of steps each
+  EXPECT_GT(settling, 100);
+  EXPECT_GT(running, 100);
+  EXPECT_GE(firstEta, 0);
+  EXPECT_LT(firstEta, 60);  // 0.003 s of a 400-particle bed
+}
+
 // More threads than cores is said before stepping, on stderr and in summary.json's notices
 TEST(HeadlessRun, MoreThreadsThanCoresIsANotice) {
   const fs::path scene = writeScene("tiny.toml", kSmall);
