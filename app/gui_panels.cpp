@@ -29,6 +29,7 @@ void scenePanel(GuiSession& s) {
     }
     ImGui::EndCombo();
   }
+  if (!s.model.description.empty()) ImGui::TextWrapped("%s", s.model.description.c_str());
   if (ImGui::Button(s.playing ? "Pause (space)" : "Play (space)")) s.playing = !s.playing;
   ImGui::SameLine();
   if (ImGui::Button("Step (s)")) s.singleSteps += 1;

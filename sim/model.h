@@ -83,6 +83,7 @@ struct Box {
 
 struct Model {
   std::string name;                  // scene name
+  std::string description;           // scene.description, shown by the GUI under the scene picker
   std::string sourcePath;            // scene file
   std::vector<Species> species;      // mobile species (glued wall particles use a species too)
   int nSpecies = 0;

@@ -362,7 +362,7 @@ Compiled compileScene(const Scene& scene) {
   State& st = c.state;
   m.sourcePath = scene.path;
   m.name = r.text("scene.name", scene.path.empty() ? "inline" : scene.path);
-  r.text("scene.description", "");
+  m.description = r.text("scene.description", "");
   m.seed = static_cast<unsigned long long>(r.integer("scene.seed", 1, Range::closed(0, 2147483647)));
 
   readSpecies(r, m);
