@@ -220,8 +220,8 @@ TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
 
 // S7 in half the thesis's width (120 mm) with a bed as high as the thesis's (~14.7 cm, 79,000 beads
 // of r = 0.5 mm instead of 250 um: size ratio 15 instead of 30), settled 0.2 s until it is at rest,
-// the 15 mm sphere at 2, 3 and 4 m/s (table 6.2 cases 1, 3, 5), 0.15 s after the release; 30-39 min
-// of wall time per point by hand with three or four runs sharing the 2 cores (docs/validation.md)
+// the 15 mm sphere at 2, 3 and 4 m/s (table 6.2 cases 1, 3, 5), 0.15 s after the release; under
+// ctest 1 h 40 min for the three points at once on the 2 cores (session 20, docs/validation.md)
 TEST(ScenePresetsLong, CollapseDepthGrowsWithImpactSpeed) {
   const std::string common =
       "--set 'box.size=[0.12,0.004,0.25]' --set species[0].radius=0.5e-3 --set species[0].radius_sigma=0.025e-3 "
