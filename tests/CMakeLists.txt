@@ -16,7 +16,7 @@ function(vibrobed_test_binary name dir libs)
                        PROPERTIES LABELS long TIMEOUT 7200)
   # S4 and S5 at thesis size: 10 s of a 30,000-particle bed (~2 h 10 min on 2 quiet cores), four
   # 4-7 s runs of a 21,500-particle bed (~1 h); S6: four 9 s runs of 19,500 beads (68-93 min each by hand, two at a time: ~2 h 45 min);
-  # S7: three 0.35 s runs (0.2 s of it settling) of 79,000 beads, one thread each on the 2 cores (~1 h 50 min)
+  # S7: three 0.35 s runs (0.2 s of it settling) of 79,000 beads, one thread each on the 2 cores (1 h 40 min under ctest, session 20)
   gtest_discover_tests(${name} TEST_FILTER "*Long.Sandwich*:*Long.Convection*:*Long.GasVibro*:*Long.CollapseDepth*" TEST_PREFIX "long." DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS long TIMEOUT 14400)
   gtest_discover_tests(${name} TEST_FILTER "*Stress.*" TEST_PREFIX "stress." DISCOVERY_TIMEOUT 60

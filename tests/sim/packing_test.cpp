@@ -9,8 +9,7 @@
 #include <random>
 #include <string>
 
-#include <time.h>
-
+#include "support/cpu_time.h"
 #include "support/fixture.h"
 
 using namespace vibrobed;
@@ -118,13 +117,6 @@ void expectSamePacking(const sim::Model& model, const sim::PackingOptions& optio
   EXPECT_EQ(differ, 0) << what;
 }
 
-// CPU time of this thread: other tests sharing the cores do not change it
-double threadSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
 sim::PackingOptions wholeBox(const sim::Model& m) {
   sim::PackingOptions o;
   o.regionHi = m.box.size;
@@ -169,9 +161,9 @@ TEST(Packing, DepositTimeIsLinearInTheParticles) {
     c.model.species[1].count = counts[k];
     c.model.species[1].radius = c.model.species[1].radiusMin = c.model.species[1].radiusMax = 0.25e-3;
     sim::State state;
-    const double t0 = threadSeconds();
+    const double t0 = vibrobed::test::cpuSeconds();
     EXPECT_EQ(sim::depositParticles(c.model, wholeBox(c.model), state), 0);
-    seconds[k] = threadSeconds() - t0;
+    seconds[k] = vibrobed::test::cpuSeconds() - t0;
     double top = 0;
     for (int i = 0; i < state.nParticles; ++i) top = std::max(top, state.position[i].z);
     std::printf("%d beads of r = 0.25 mm in 12 x 2 mm: deposited in %.3f s of CPU, %.3g beads/s, bed top %.3f m\n", counts[k],

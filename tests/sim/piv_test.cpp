@@ -7,14 +7,14 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <time.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <random>
 #include <vector>
+
+#include "support/cpu_time.h"
 
 namespace vibrobed::sim {
 namespace {
@@ -430,23 +430,17 @@ TEST(Piv, DeterministicAcrossThreadCounts) {
   EXPECT_EQ(one.valid, two.valid);
 }
 
-double cpuSeconds(clockid_t clock) {
-  timespec t;
-  clock_gettime(clock, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
 // best of reps runs of computePiv: the shortest wall time and the shortest CPU time on `clock`
 // (this thread's, or the whole process's); returns the number of windows
 size_t bestPivTimes(const Pair& pair, const PivOptions& o, int reps, clockid_t clock, double* wall, double* cpu) {
   *wall = *cpu = 1e30;
   size_t windows = 0;
   for (int rep = 0; rep < reps; ++rep) {
-    const double c0 = cpuSeconds(clock);
+    const double c0 = test::cpuSeconds(clock);
     const auto t0 = std::chrono::steady_clock::now();
     const PivField f = computePiv(pair.a, pair.b, o);
     *wall = std::min(*wall, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    *cpu = std::min(*cpu, cpuSeconds(clock) - c0);
+    *cpu = std::min(*cpu, test::cpuSeconds(clock) - c0);
     windows = f.size();
   }
   return windows;
