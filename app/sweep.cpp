@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -170,10 +171,12 @@ std::string describe(const Sweep& sw, const SweepPoint& p) {
 
 void reportPoint(const Sweep& sw, const SweepPoint& p, double seconds) {
   const std::string summary = readTextFile(pointDir(sw.opt.out, p.index) + "/summary.json");
-  std::fprintf(stderr, "sweep: point %d/%zu (%s): %s %s, h_rel = %s m, %.1f s\n", p.index, sw.points.size(),
-               describe(sw, p).c_str(), jsonValue(summary, "status").value_or("failed (see log.txt)").c_str(),
-               jsonValue(summary, "classification").value_or("").c_str(),
-               jsonValue(summary, "final_h_rel").value_or("-").c_str(), seconds);
+  const std::optional<std::string> status = jsonValue(summary, "status");
+  std::string result = status.value_or("failed (see log.txt)");
+  if (const auto c = jsonValue(summary, "classification")) result += " " + *c;
+  if (const auto h = jsonValue(summary, "final_h_rel")) result += ", h_rel = " + *h + " m";
+  std::fprintf(stderr, "sweep: point %d/%zu (%s): %s, %.1f s\n", p.index, sw.points.size(), describe(sw, p).c_str(),
+               result.c_str(), seconds);
 }
 
 // A point to run and how it starts
@@ -264,8 +267,8 @@ int collect(const Sweep& sw) {
   writeFileAtomically(sw.opt.out + "/results.csv", csv);
   const std::string title = fs::path(sw.scenePath).stem().string() + ", t = " + timeText(sw.opt.time) + " s";
   writePhaseDiagram(sw.opt.out + "/phase_diagram.png", diagram, title);
-  std::fprintf(stderr, "sweep: wrote %s/results.csv (%zu points, %d not done) and %s/phase_diagram.png\n",
-               sw.opt.out.c_str(), sw.points.size(), notDone, sw.opt.out.c_str());
+  std::fprintf(stderr, "sweep: wrote %s/results.csv (%zu point%s, %d not done) and %s/phase_diagram.png\n",
+               sw.opt.out.c_str(), sw.points.size(), sw.points.size() == 1 ? "" : "s", notDone, sw.opt.out.c_str());
   return notDone;
 }
 

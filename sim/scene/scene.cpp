@@ -1,6 +1,7 @@
 // Scene parsing, --set overrides and the typed, range-checked SceneReader (docs/scenes.md).
 #include "sim/scene/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -44,6 +45,42 @@ void collectKeys(const toml::node& n, const std::string& prefix, std::vector<std
   } else if (const toml::array* a = n.as_array()) {
     for (size_t i = 0; i < a->size(); ++i) collectKeys(*a->get(i), prefix + "[" + std::to_string(i) + "]", out);
   }
+}
+
+// edit distance (insertions, deletions, substitutions), for the "did you mean" of unknown keys
+size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// the key the scene reader asked for that `key` most likely misspells: the nearest by edit distance
+// (at most 2, or 3 for keys of 16 characters or more), else one with the same name in another
+// table ("vibration.friction" for "contact.friction"); empty when none is near
+std::string nearestKey(const std::string& key, const std::set<std::string>& known) {
+  std::string best, parent, leaf;
+  splitKey(key, parent, leaf);
+  size_t bestDistance = key.size() >= 16 ? 3 : 2;
+  for (const std::string& k : known) {
+    const size_t d = editDistance(key, k);
+    if (d <= bestDistance && (best.empty() || d < bestDistance)) best = k, bestDistance = d;
+  }
+  if (!best.empty()) return best;
+  for (const std::string& k : known) {
+    std::string kParent, kLeaf;
+    splitKey(k, kParent, kLeaf);
+    if (kLeaf == leaf) return k;
+  }
+  return "";
 }
 
 }  // namespace
@@ -248,7 +285,10 @@ void SceneReader::checkAllKeysUsed() const {
   std::vector<std::string> keys;
   collectKeys(scene_.root, "", keys);
   for (const auto& k : keys)
-    if (!used_.count(k)) throw error(k, "see docs/scenes.md", "unknown key");
+    if (!used_.count(k)) {
+      const std::string near = nearestKey(k, used_);
+      throw error(k, "see docs/scenes.md", near.empty() ? "unknown key" : "unknown key; did you mean '" + near + "'?");
+    }
 }
 
 }  // namespace vibrobed::sim

@@ -102,6 +102,18 @@ TEST(CompileScene, ErrorUnknownKey) {
   EXPECT_EQ(e.line, 12);
 }
 
+TEST(CompileScene, ErrorUnknownKeySuggestsTheNearestKnownKey) {
+  const std::string scene = oneSpecies(2525, 55e-6, 20);
+  const std::string typo = errorOf(scene + "frction = 0.2\n").what();  // one letter missing
+  EXPECT_NE(typo.find("did you mean 'contact.friction'?"), std::string::npos);
+  const std::string table = errorOf(scene + "[vibraton]\nfrequency = 50\n").what();  // misspelt table
+  EXPECT_NE(table.find("did you mean 'vibration.frequency'?"), std::string::npos) << table;
+  const std::string elsewhere = errorOf("[vibration]\nfriction = 0.2\n" + scene).what();  // right name, wrong table
+  EXPECT_NE(elsewhere.find("did you mean 'contact.friction'?"), std::string::npos) << elsewhere;
+  const std::string unrelated = errorOf(scene + "colour_of_the_sky = 1\n").what();
+  EXPECT_EQ(unrelated.find("did you mean"), std::string::npos) << unrelated;
+}
+
 TEST(CompileScene, ErrorWrongType) {
   const sim::SceneError e = errorOf("[vibration]\nfrequency = \"fast\"\n" + oneSpecies(2525, 55e-6, 20));
   EXPECT_EQ(e.key, "vibration.frequency");
