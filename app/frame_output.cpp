@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "app/commands.h"
 #include "render/gl_context.h"
 #include "render/image_write.h"
 #include "render/renderer.h"
@@ -24,8 +25,8 @@ struct FrameOutput::Gl {
 
 void addFrameOptions(CLI::App& command, FrameOptions& o) {
   command.add_option("--frames", o.frames, "write N PNG frames spread evenly over the run")
-      ->check(CLI::NonNegativeNumber);
-  command.add_option("--fps", o.fps, "write frames at F per simulated second")->check(CLI::PositiveNumber);
+      ->check(nonNegative());
+  command.add_option("--fps", o.fps, "write frames at F per simulated second")->check(positive());
   command.add_option_function<std::string>(
       "--size",
       [&o](const std::string& s) {
@@ -40,7 +41,7 @@ void addFrameOptions(CLI::App& command, FrameOptions& o) {
       "frame size WxH (default 1280x720)");
   command.add_option("--movie", o.movie, "also encode the frames into FILE.mp4 with the system's ffmpeg");
   command.add_option("--movie-fps", o.movieRate, "movie frame rate for --frames / --phase-locked (default 30)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   command.add_flag("--phase-locked", o.phaseLocked, "one frame per vibration period, at --phase");
   command.add_option("--phase", o.phaseDegrees, "phase of the phase-locked frames [deg], 0 = plate at mid-height going up")
       ->check(CLI::Range(0.0, 360.0));

@@ -251,7 +251,7 @@ void registerGuiCommand(CLI::App& root, int& exitCode) {
   cmd->add_option("scene", opt->scene, "Scene file or preset name (default: default)");
   cmd->add_option("--set", opt->sets, "Override a scene key: key=value (repeatable)");
   cmd->add_option("--frames", opt->frames, "Run N frames, then exit (with --screenshot: save it first)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegative());
   cmd->add_option("--screenshot", opt->screenshot, "Save a PNG of the window at the end");
   cmd->add_option("--script", opt->script,
                   "Commands separated by ';' or a file of them: set frequency 60; step 10; screenshot a.png; wait 5; until 0.5; quit");
@@ -266,7 +266,7 @@ void registerGuiCommand(CLI::App& root, int& exitCode) {
       },
       "Window size WxH (default 1280x800)");
   cmd->add_option("--demo-time", opt->demoTime, "Without a display: simulated seconds of the headless demo")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   cmd->add_option("--demo-out", opt->demoOut, "Without a display: output folder of the demo");
   cmd->callback([opt, &exitCode]() { exitCode = runGui(*opt); });
   // `vibrobed` with no subcommand opens the GUI on the default scene

@@ -412,16 +412,16 @@ void registerRunCommand(CLI::App& root, int& exitCode) {
   CLI::App* cmd = root.add_subcommand("run", "Run a scene headlessly: stats.csv, summary.json (and frames)");
   cmd->add_option("scene", opt->scene, "Scene file or preset name (see `vibrobed scenes`)")->required();
   cmd->add_option("--set", opt->sets, "Override a scene key: key=value (repeatable)");
-  cmd->add_option("--time", opt->time, "Simulated time [s] (overrides time.end)");
+  cmd->add_option("--time", opt->time, "Simulated time [s] (overrides time.end)")->check(nonNegative());
   cmd->add_option("--out", opt->out, "Output folder (default out/<scene>)");
   cmd->add_option("--threads", opt->threads, "OpenMP threads")->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
   cmd->add_option("--progress-every", opt->progressEvery,
                   "Seconds of wall time between progress lines (default 1 on a terminal, 30 into a file or pipe)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegative());
   cmd->add_option("--checkpoint-every", opt->checkpointEvery,
                   "Write OUT/checkpoint.bin every S simulated seconds, at the end and on SIGINT/SIGTERM/SIGUSR1")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   cmd->add_flag("--resume", opt->resume,
                 "Continue from OUT/checkpoint.bin (same scene and --set; --time may be later, --threads may differ)");
   cmd->add_flag("--reanalyse", opt->reanalyse,

@@ -358,16 +358,16 @@ void registerSweepCommand(CLI::App& root, int& exitCode) {
                   "repeatable, the first varies slowest")
       ->required();
   cmd->add_option("--set", opt->sets, "Override a scene key for every point: key=value (repeatable)");
-  cmd->add_option("--time", opt->time, "Simulated time of each point [s] (overrides time.end)");
+  cmd->add_option("--time", opt->time, "Simulated time of each point [s] (overrides time.end)")->check(nonNegative());
   cmd->add_option("--out", opt->out, "Sweep folder: point_K/, results.csv, phase_diagram.png")->required();
   cmd->add_option("--jobs", opt->jobs, "Points run at once")->check(CLI::Range(1, 1024));
   cmd->add_option("--threads-per-job", opt->threadsPerJob, "OpenMP threads of each point")->check(CLI::Range(1, 256));
-  cmd->add_option("--point", opt->point, "Run only point K (for job arrays); no results.csv")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--point", opt->point, "Run only point K (for job arrays); no results.csv")->check(nonNegative());
   CLI::Option* collectFlag = cmd->add_flag("--collect", opt->collect, "Only build results.csv and the diagram from the point folders");
   cmd->add_option("--checkpoint-every", opt->checkpointEvery,
                   "Each point writes point_K/checkpoint.bin every S of simulated time and at its end: a broken point "
                   "resumes from it, a rerun with a later --time runs the finished points on, --reanalyse can use it")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   cmd->add_flag("--reanalyse", opt->reanalyse,
                 "Rewrite the summaries and analyses of the finished points from their checkpoints with this build "
                 "(no stepping), then results.csv and the diagram")

@@ -118,6 +118,22 @@ TEST(HeadlessRunGuard, UnsafeGasStepIsRefusedBeforeStepping) {
   EXPECT_FALSE(hasNonFinite(readFile(out / "summary.json")));
 }
 
+// a negative --time (the option's "not given" value inside) is refused with a readable message, not
+// read as the scene's own time
+TEST(HeadlessRunGuard, NegativeTimeIsRefused) {
+  const fs::path scene = writeScene("negative_time.toml", kHard);
+  const fs::path out = kDir / "negative_time";
+  fs::remove_all(out);
+  for (const std::string command : {"run ", "sweep "}) {
+    const Result r = runBinary(command + scene.string() + (command == "sweep " ? " --vary frequency=50" : " --quiet") +
+                               " --time -1 --out " + out.string());
+    std::printf("%s: exit %d, %s", command.c_str(), r.exitCode, r.output.c_str());
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.output.find("--time: must be 0 or more, got -1"), std::string::npos);
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 // the GUI session (app/gui_session.cpp): a refused slider change is shown, not thrown, and the
 // model keeps stepping with its old values; an accepted one shows the guard's notice
 TEST(GuiSessionGuard, RefusedChangeIsShownAndTheRunGoesOn) {
