@@ -339,8 +339,8 @@ int runSweep(const SweepOptions& opt) {
     std::fprintf(stderr,
                  "sweep: notice: %d points of %d threads at once on %d cores: %s; --jobs %d keeps them apart\n", atOnce,
                  opt.threadsPerJob, cores, kSharedCoresCost, std::max(1, cores / opt.threadsPerJob));
-  std::fprintf(stderr, "sweep: %zu points, %zu done, %zu to run (%d from their checkpoints), %d at once\n", sw.points.size(),
-               sw.points.size() - pending.size(), pending.size(), fromCheckpoint, opt.jobs);
+  std::fprintf(stderr, "sweep: %zu point%s, %zu done, %zu to run (%d from their checkpoints), %d at once\n", sw.points.size(),
+               sw.points.size() == 1 ? "" : "s", sw.points.size() - pending.size(), pending.size(), fromCheckpoint, opt.jobs);
   const bool ran = runPoints(sw, pending);
   if (gStopSignal) return 130;
   if (!ran) return 2;

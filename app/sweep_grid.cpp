@@ -72,6 +72,8 @@ SweepAxis parseVaryOption(const std::string& option) {
       if (!v.empty()) axis.values.push_back(v);
   }
   if (axis.values.empty()) throw std::invalid_argument("--vary " + option + ": no values");
+  if (axis.key != axis.name)  // frequency, gamma, amplitude, pressure: numbers, checked before any point starts
+    for (const std::string& v : axis.values) toNumber(v, option);
   return axis;
 }
 

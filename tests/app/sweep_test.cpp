@@ -131,6 +131,8 @@ TEST(SweepGrid, RangesListsAndOrder) {
   EXPECT_THROW(parseVaryOption("frequency=5:1:1"), std::invalid_argument);
   EXPECT_THROW(parseVaryOption("frequency=1:x:1"), std::invalid_argument);
   EXPECT_THROW(parseVaryOption("speed=1,2"), std::invalid_argument);  // neither known nor dotted
+  EXPECT_THROW(parseVaryOption("frequency=50,abc"), std::invalid_argument);  // a named axis takes numbers only
+  EXPECT_EQ(parseVaryOption("gas.boundary.top=\"wall\",\"pressure\"").values.size(), 2u);  // a scene key: any TOML value
 
   const std::vector<SweepPoint> grid = expandGrid({parseVaryOption("frequency=25,50"), parseVaryOption("gamma=6:10:2")});
   ASSERT_EQ(grid.size(), 6u);
