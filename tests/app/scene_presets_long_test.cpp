@@ -37,27 +37,54 @@ struct Point {
   int threads = 1;
 };
 
+// VIBROBED_LONG_RESUME=1: a series stopped part-way (a ctest timeout, a machine's session ending)
+// goes on where it stopped. A point whose folder holds a completed run of the same command line is
+// kept, and one with a checkpoint of it resumes from there, which writes bit for bit what the
+// never-stopped run writes (tests/app/checkpoint_run_test.cpp); the test says which. Without it
+// every point starts over.
+bool resumeLongRuns() {
+  const char* e = std::getenv("VIBROBED_LONG_RESUME");
+  return e && std::string(e) == "1";
+}
+
 // runs the points (nice, one thread each unless a point says otherwise): the one-thread points all
 // at once, then each point of more threads alone. Beside another run on the 2 cores, the threads of
 // one run wait for each other at every parallel step: in session 18 the 2-thread S4 reference ran
-// about 4.5 times slower beside the one-thread S4-small run than alone. Returns their
+// about 4.5 times slower beside the one-thread S4-small run than alone. Every point writes a
+// checkpoint each `checkpointEvery` simulated seconds (see resumeLongRuns). Returns their
 // summary.json texts.
 std::vector<std::string> runSeries(const std::string& series, const std::string& preset, const std::string& common,
-                                   const std::vector<Point>& points) {
+                                   const std::vector<Point>& points, double checkpointEvery) {
   const fs::path root = fs::current_path() / "long_runs" / series;
   fs::create_directories(root);
-  auto command = [&](const Point& p) {
-    fs::remove_all(root / p.label);
-    return " nice " + std::string(VIBROBED_BINARY) + " run " + (p.preset.empty() ? preset : p.preset) + " --quiet --threads " +
-           std::to_string(p.threads) + " --out " + (root / p.label).string() + " " + common + " " + p.args + " > " +
-           (root / (p.label + ".log")).string() + " 2>&1";
+  auto command = [&](const Point& p) -> std::string {
+    const fs::path dir = root / p.label, commandFile = root / (p.label + ".command");
+    const std::string run = std::string(VIBROBED_BINARY) + " run " + (p.preset.empty() ? preset : p.preset) +
+                            " --quiet --threads " + std::to_string(p.threads) + " --out " + dir.string() + " " + common +
+                            " " + p.args + " --checkpoint-every " + std::to_string(checkpointEvery);
+    const std::string log = (root / (p.label + ".log")).string();
+    if (resumeLongRuns() && readFile(commandFile) == run) {
+      if (readFile(dir / "summary.json").find("\"status\": \"completed\"") != std::string::npos) {
+        std::printf("%s: kept, completed earlier (VIBROBED_LONG_RESUME=1)\n", p.label.c_str());
+        return "";
+      }
+      if (fs::exists(dir / "checkpoint.bin")) {
+        std::printf("%s: resumes from its checkpoint (VIBROBED_LONG_RESUME=1)\n", p.label.c_str());
+        return " nice " + run + " --resume >> " + log + " 2>&1";
+      }
+    }
+    fs::remove_all(dir);
+    std::ofstream(commandFile) << run;
+    return " nice " + run + " > " + log + " 2>&1";
   };
   std::string script = "(";
   for (const Point& p : points)
-    if (p.threads == 1) script += command(p) + " &";
+    if (p.threads == 1)
+      if (const std::string c = command(p); !c.empty()) script += c + " &";
   script += " wait)";
   for (const Point& p : points)
-    if (p.threads > 1) script += ";" + command(p);
+    if (p.threads > 1)
+      if (const std::string c = command(p); !c.empty()) script += ";" + c;
   std::printf("%s\n", script.c_str());
   EXPECT_EQ(std::system(script.c_str()), 0);
   std::vector<std::string> out;
@@ -101,7 +128,7 @@ TEST(ScenePresetsLong, BronzeRisesInAirNotInVacuumNorBetweenTwoPorousWalls) {
                                    {"s2", "", "bronze-glass-vacuum"},
                                    {"s3_both", "", "bronze-glass-porous"},
                                    {"s3_bottom", "--set gas.boundary.top='\"wall\"'", "bronze-glass-porous"}};
-  const std::vector<std::string> s = runSeries("segregation", "", "--time 1.2 --frames 4", runs);
+  const std::vector<std::string> s = runSeries("segregation", "", "--time 1.2 --frames 4", runs, 0.1);
   const fs::path root = fs::current_path() / "long_runs" / "segregation";
   std::vector<double> h1, hEnd;
   for (size_t k = 0; k < runs.size(); ++k) {
@@ -135,7 +162,8 @@ TEST(ScenePresetsLong, BronzeRisesInAirNotInVacuumNorBetweenTwoPorousWalls) {
 TEST(ScenePresetsLong, SandwichFormsAndBronzeSinksWithoutParticleFriction) {
   const std::vector<std::string> s =
       runSeries("sandwich", "", "--frames 4",
-                {{"reference", "--time 10.17", "sandwich", 2}, {"mu_pp_0_small", "--time 12 --set contact.friction=0", "sandwich-small"}});
+                {{"reference", "--time 10.17", "sandwich", 2}, {"mu_pp_0_small", "--time 12 --set contact.friction=0", "sandwich-small"}},
+                0.25);
   const fs::path root = fs::current_path() / "long_runs" / "sandwich";
   std::printf("S4 full size, reference: h_rel %.3g mm (9.5-10.17 s)\n", 1e3 * statsMean(root / "reference", "h_rel", 9.5, 10.17));
   std::printf("S4-small, mu = 0: h_rel %.3g mm (11-12 s)\n", 1e3 * statsMean(root / "mu_pp_0_small", "h_rel", 11, 12));
@@ -156,7 +184,7 @@ TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
   for (size_t k = 0; k < f.size(); ++k)
     points.push_back({"f" + std::to_string(int(f[k])),
                       "--set vibration.frequency=" + std::to_string(int(f[k])) + " --time " + end[k]});
-  const std::vector<std::string> s = runSeries("convection", "convection", "--frames 3", points);
+  const std::vector<std::string> s = runSeries("convection", "convection", "--frames 3", points, 0.5);
   const double thesis[] = {80e-3, 26e-3, 15e-3, 4.5e-3};  // table 3.1 (experiments): 90 % - 10 %
   std::vector<double> strength;
   for (size_t k = 0; k < f.size(); ++k) {
@@ -186,7 +214,7 @@ TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
   const std::vector<double> gamma = {0, 0.5, 1, 2};
   std::vector<Point> points;
   for (double g : gamma) points.push_back({"gamma" + std::to_string(g).substr(0, 3), "--set vibration.gamma=" + std::to_string(g)});
-  const std::vector<std::string> s = runSeries("gas_vibro", "gas-vibro", common, points);
+  const std::vector<std::string> s = runSeries("gas_vibro", "gas-vibro", common, points, 0.5);
   const double thesis[] = {0.160, 0.169, 0.177, 0.220};      // table 5.4, 10 Hz (none, 0.5, 1, 2)
   const double thesisFlux[] = {0.0736, 0.0816, 0.0863, 0.106};  // table 5.3
   std::vector<double> rms;
@@ -231,7 +259,7 @@ TEST(ScenePresetsLong, CollapseDepthGrowsWithImpactSpeed) {
   const double thesis[] = {46.7e-3, 63.2e-3, 79.5e-3};  // table 6.2, z_c
   std::vector<Point> points;
   for (double x : v) points.push_back({"v" + std::to_string(x).substr(0, 3), "--set 'intruder.velocity=[0,0,-" + std::to_string(x) + "]'"});
-  const std::vector<std::string> s = runSeries("impact", "impact", common, points);
+  const std::vector<std::string> s = runSeries("impact", "impact", common, points, 0.025);
   std::vector<double> zc;
   for (size_t k = 0; k < v.size(); ++k) {
     zc.push_back(number(s[k], "z_c"));
