@@ -28,6 +28,7 @@
 #include "sim/checkpoint.h"
 #include "sim/errors.h"
 #include "sim/gas/flow_solver.h"
+#include "sim/guard.h"
 #include "sim/step.h"
 
 namespace vibrobed::app {
@@ -238,11 +239,30 @@ int reanalyseRun(const RunOptions& opt, sim::Compiled& compiled, const std::stri
 int runHeadless(const RunOptions& opt) {
   std::vector<std::string> sets = opt.sets;
   if (opt.time >= 0) sets.push_back(endTimeOverride(opt.time));
-  sim::Compiled compiled = loadAndCompile(opt.scene, sets);
+  const std::string out = opt.out.empty() ? "out/" + std::filesystem::path(opt.scene).stem().string() : opt.out;
+  sim::Compiled compiled = [&] {
+    try {
+      return loadAndCompile(opt.scene, sets);
+    } catch (const sim::GuardRefusal& e) {
+      // values each in range, a combination the guard refuses: said in DIR/refused.json too (not
+      // in summary.json, which may be an earlier run's), so that a sweep can tell such a point
+      // from a mistake in its grid (app/sweep.cpp)
+      std::filesystem::create_directories(out);
+      JsonObject refused;
+      refused.add("scene_file", opt.scene);
+      refused.add("status", "refused");
+      refused.add("diagnosis", e.what());
+      refused.add("refused_key", e.key);
+      refused.add("allowed", e.allowed);
+      refused.add("vibrobed_version", VIBROBED_VERSION);
+      refused.write(out + "/refused.json");
+      throw;
+    }
+  }();
   const sim::Model& model = compiled.model;
   sim::State& state = compiled.state;
-  const std::string out = opt.out.empty() ? "out/" + std::filesystem::path(opt.scene).stem().string() : opt.out;
   std::filesystem::create_directories(out);
+  std::filesystem::remove(out + "/refused.json");  // an earlier refusal in this folder
   if (opt.reanalyse) return reanalyseRun(opt, compiled, out);
 
   const bool checkpointing = opt.checkpointEvery > 0 || opt.resume;

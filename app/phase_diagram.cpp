@@ -42,11 +42,21 @@ void drawAsterisk(Canvas& c, double x, double y, int h, Rgb col) {
   }
 }
 
+void drawRing(Canvas& c, double x, double y, int h, Rgb col) {
+  const int n = 24;
+  for (int k = 0; k < n; ++k) {
+    const double a0 = 2 * M_PI * k / n, a1 = 2 * M_PI * (k + 1) / n;
+    for (double r : {h - 0.5, h + 0.0})
+      c.drawLine(x + r * std::cos(a0), y + r * std::sin(a0), x + r * std::cos(a1), y + r * std::sin(a1), col);
+  }
+}
+
 void drawSymbol(Canvas& c, double x, double y, const std::string& label) {
   if (label == "top") fillTriangle(c, x, y, kSymbol, true, {214, 120, 30});
   else if (label == "middle") fillSquare(c, x, y, kSymbol, {40, 90, 200});
   else if (label == "bottom") fillTriangle(c, x, y, kSymbol, false, {120, 60, 20});
   else if (label == "mixed") drawAsterisk(c, x, y, kSymbol, {60, 60, 60});
+  else if (label == "refused") drawRing(c, x, y, kSymbol, {150, 150, 150});
   else {
     c.drawLine(x - kSymbol, y - kSymbol, x + kSymbol, y + kSymbol, {210, 30, 30});
     c.drawLine(x - kSymbol, y + kSymbol, x + kSymbol, y - kSymbol, {210, 30, 30});
@@ -129,7 +139,7 @@ void writePhaseDiagram(const std::string& path, const std::vector<DiagramPoint>&
   // legend
   const std::pair<const char*, const char*> entries[] = {{"top", "bronze on top"},   {"middle", "sandwich"},
                                                          {"bottom", "bronze bottom"}, {"mixed", "mixed"},
-                                                         {"failed", "not classified"}};
+                                                         {"refused", "refused (guard)"}, {"failed", "not classified"}};
   int ly = kTop + 10;
   for (const auto& [label, text] : entries) {
     drawSymbol(c, kRight + 22, ly + 7, label);

@@ -78,13 +78,23 @@ bool isNumber(const std::string& s) {
   return !s.empty() && end && *end == '\0';
 }
 
-// A point is done when its summary says completed (or unstable: a deterministic outcome, not a
-// broken run) and point.json names the same scene, time and overrides as this sweep.
+// The status of a point's latest run: "refused" when the stability guard refused the point's
+// values (its run wrote refused.json, app/headless_run.cpp), else its summary's
+std::optional<std::string> pointStatus(const std::string& dir) {
+  if (fs::exists(dir + "/refused.json")) return "refused";
+  return jsonValue(readTextFile(dir + "/summary.json"), "status");
+}
+
+// completed, unstable or refused: a deterministic outcome of the point, not a broken run
+bool isOutcome(const std::string& status) { return status == "completed" || status == "unstable" || status == "refused"; }
+
+// A point is done when its run has an outcome and point.json names the same scene, time and
+// overrides as this sweep.
 bool pointIsDone(const Sweep& sw, const SweepPoint& p) {
   const std::string dir = pointDir(sw.opt.out, p.index);
-  const std::string summary = readTextFile(dir + "/summary.json"), point = readTextFile(dir + "/point.json");
-  const auto status = jsonValue(summary, "status");
-  if (!status || (*status != "completed" && *status != "unstable")) return false;
+  const std::string point = readTextFile(dir + "/point.json");
+  const auto status = pointStatus(dir);
+  if (!status || !isOutcome(*status)) return false;
   const std::string time = jsonValue(point, "time").value_or(""), want = timeText(sw.opt.time);
   const bool sameTime = time == want || (isNumber(time) && isNumber(want) && std::stod(time) == std::stod(want));
   return sameTime && jsonValue(point, "overrides") == joined(pointOverrides(sw.axes, p, sw.vibration, sw.opt.sets)) &&
@@ -139,6 +149,7 @@ pid_t launchPoint(const Sweep& sw, const SweepPoint& p, Start start) {
   fs::create_directories(dir);
   if (start != Start::Reanalyse) {
     fs::remove(dir + "/summary.json");  // a stale summary must not mark a broken rerun as done
+    fs::remove(dir + "/refused.json");
     writePointJson(sw, p, dir);
   }
   std::vector<std::string> args = {"vibrobed", "run", sw.scenePath, "--out", dir, "--quiet",
@@ -170,9 +181,10 @@ std::string describe(const Sweep& sw, const SweepPoint& p) {
 }
 
 void reportPoint(const Sweep& sw, const SweepPoint& p, double seconds) {
-  const std::string summary = readTextFile(pointDir(sw.opt.out, p.index) + "/summary.json");
-  const std::optional<std::string> status = jsonValue(summary, "status");
+  const std::string dir = pointDir(sw.opt.out, p.index), summary = readTextFile(dir + "/summary.json");
+  const std::optional<std::string> status = pointStatus(dir);
   std::string result = status.value_or("failed (see log.txt)");
+  if (status == "refused") result += ": " + jsonValue(readTextFile(dir + "/refused.json"), "diagnosis").value_or("");
   if (const auto c = jsonValue(summary, "classification")) result += " " + *c;
   if (const auto h = jsonValue(summary, "final_h_rel")) result += ", h_rel = " + *h + " m";
   std::fprintf(stderr, "sweep: point %d/%zu (%s): %s, %.1f s\n", p.index, sw.points.size(), describe(sw, p).c_str(),
@@ -186,7 +198,9 @@ struct Pending {
 };
 
 // Runs the given points, at most --jobs at once. A scene error (exit code 2: a bad key or value
-// in the grid) stops launching more. Returns false when stopped by a signal or a scene error.
+// in the grid) stops launching more; a point the stability guard refuses (values each in range,
+// but the plate stroke does not fit under the lid, say) is an outcome of that point, and the sweep
+// goes on. Returns false when stopped by a signal or a scene error.
 bool runPoints(const Sweep& sw, const std::vector<Pending>& pending) {
   using Clock = std::chrono::steady_clock;
   struct sigaction act {};
@@ -208,7 +222,8 @@ bool runPoints(const Sweep& sw, const std::vector<Pending>& pending) {
     if (done <= 0) continue;  // a signal: the loop condition sees it
     const auto it = running.find(done);
     if (it == running.end()) continue;
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 2 && !sceneError) {
+    const bool refused = pointStatus(pointDir(sw.opt.out, it->second.first)) == "refused";
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 2 && !refused && !sceneError) {
       sceneError = true;
       const std::string log = pointDir(sw.opt.out, it->second.first) + "/log.txt";
       std::fprintf(stderr, "sweep: point %d has a scene error; no more points started:\n%s", it->second.first,
@@ -244,9 +259,9 @@ int collect(const Sweep& sw) {
   int notDone = 0;
   for (const SweepPoint& p : sw.points) {
     const std::string dir = pointDir(sw.opt.out, p.index), summary = readTextFile(dir + "/summary.json");
-    std::string status = jsonValue(summary, "status").value_or(fs::exists(dir + "/log.txt") ? "failed" : "missing");
-    if (!summary.empty() && !pointIsDone(sw, p) && (status == "completed" || status == "unstable")) status = "stale";
-    notDone += status != "completed" && status != "unstable";
+    std::string status = pointStatus(dir).value_or(fs::exists(dir + "/log.txt") ? "failed" : "missing");
+    if (isOutcome(status) && !pointIsDone(sw, p)) status = "stale";
+    notDone += !isOutcome(status);
     const std::string cls = status == "completed" ? jsonValue(summary, "classification").value_or("") : "";
     csv += std::to_string(p.index);
     for (const std::string& v : p.values) csv += "," + v;

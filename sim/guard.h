@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/errors.h"
 #include "sim/model.h"
 
 namespace vibrobed::sim {
@@ -25,6 +26,13 @@ struct StabilityLimits {
 };
 
 StabilityLimits stabilityLimits(const Model& model);
+
+// A scene whose values are each within their ranges but whose combination the guard refuses (the
+// plate stroke under the lid, a given time step above its limit). compileScene throws it; a sweep
+// records such a point as refused and goes on with the others (app/sweep.cpp).
+struct GuardRefusal : SceneError {
+  explicit GuardRefusal(const SceneError& e) : SceneError(e) {}
+};
 
 enum class GuardSource { Scene, Controls };
 

@@ -433,7 +433,7 @@ Compiled compileScene(const Scene& scene) {
   try {
     c.notices = guardModel(m, GuardSource::Scene);
   } catch (const SceneError& e) {
-    throw r.error(e.key, e.allowed, e.detail);
+    throw GuardRefusal(r.error(e.key, e.allowed, e.detail));
   }
 
   // automatic skin (eq. 2.21): 0.2 R_max, or what the plate speed covers in ~25 steps if more, so

@@ -235,6 +235,32 @@ TEST(Sweep, SceneErrorStopsTheSweep) {
   EXPECT_FALSE(fs::exists(out / "point_2"));
 }
 
+// a point whose values are each in range but do not fit together (the plate stroke of Gamma = 40
+// at 40 Hz, 2A = 12 mm, under the 3 mm lid) is refused by the stability guard: an outcome of that
+// point, shown in results.csv and the diagram, and the sweep goes on; a rerun counts it as done
+TEST(Sweep, PointRefusedByTheGuardIsRecordedAndTheSweepGoesOn) {
+  const fs::path scene = writeScene("tiny.toml", kTiny);
+  const fs::path out = kDir / "refused";
+  fs::remove_all(out);
+  const std::string command = "sweep " + scene.string() + " --vary frequency=40 --vary gamma=2,40,3 --time 0.01 --jobs 1 --out " + out.string();
+  const Result r = runBinary(command);
+  std::printf("%s", r.output.c_str());
+  EXPECT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.output.find("point 1/3 (frequency=40 gamma=40): refused: --set: 'vibration.amplitude': the plate stroke"),
+            std::string::npos);
+  EXPECT_EQ(r.output.find("no more points started"), std::string::npos);
+  const std::string csv = readTextFile((out / "results.csv").string());
+  EXPECT_NE(csv.find("\n0,40,2,"), std::string::npos);
+  EXPECT_NE(csv.find("\n1,40,40,,,,,,,,,refused,\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n2,40,3,"), std::string::npos);
+  EXPECT_EQ(lines(csv), 4);
+  EXPECT_EQ(jsonValue(readTextFile((out / "point_1" / "refused.json").string()), "refused_key"), "vibration.amplitude");
+  EXPECT_FALSE(fs::exists(out / "point_0" / "refused.json"));
+  const Result again = runBinary(command);
+  EXPECT_EQ(again.exitCode, 0);
+  EXPECT_NE(again.output.find("3 points, 3 done, 0 to run"), std::string::npos) << again.output;
+}
+
 TEST(Sweep, KilledSweepResumesWithoutRedoingFinishedPoints) {
   const fs::path scene = writeScene("tiny.toml", kTiny);
   const fs::path out = kDir / "killed";
