@@ -57,9 +57,12 @@ void drawSymbol(Canvas& c, double x, double y, const std::string& label) {
   else if (label == "bottom") fillTriangle(c, x, y, kSymbol, false, {120, 60, 20});
   else if (label == "mixed") drawAsterisk(c, x, y, kSymbol, {60, 60, 60});
   else if (label == "refused") drawRing(c, x, y, kSymbol, {150, 150, 150});
-  else {
-    c.drawLine(x - kSymbol, y - kSymbol, x + kSymbol, y + kSymbol, {210, 30, 30});
-    c.drawLine(x - kSymbol, y + kSymbol, x + kSymbol, y - kSymbol, {210, 30, 30});
+  else {  // a red cross for a run stopped by an instability check, grey for the rest
+    const Rgb col = label == "unstable" ? Rgb{210, 30, 30} : Rgb{150, 150, 150};
+    for (double off : {-0.5, 0.0, 0.5}) {
+      c.drawLine(x - kSymbol + off, y - kSymbol, x + kSymbol + off, y + kSymbol, col);
+      c.drawLine(x - kSymbol + off, y + kSymbol, x + kSymbol + off, y - kSymbol, col);
+    }
   }
 }
 
@@ -139,7 +142,8 @@ void writePhaseDiagram(const std::string& path, const std::vector<DiagramPoint>&
   // legend
   const std::pair<const char*, const char*> entries[] = {{"top", "bronze on top"},   {"middle", "sandwich"},
                                                          {"bottom", "bronze bottom"}, {"mixed", "mixed"},
-                                                         {"refused", "refused (guard)"}, {"failed", "not classified"}};
+                                                         {"refused", "refused (guard)"}, {"unstable", "unstable"},
+                                                         {"failed", "not classified"}};
   int ly = kTop + 10;
   for (const auto& [label, text] : entries) {
     drawSymbol(c, kRight + 22, ly + 7, label);

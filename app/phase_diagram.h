@@ -9,7 +9,7 @@ namespace vibrobed::app {
 struct DiagramPoint {
   double frequency = 0;   // f [Hz]
   double gamma = 0;       // Gamma [-], eq. 2.24
-  std::string label;      // "top" | "middle" | "bottom" | "mixed" | "refused" (by the guard) | anything else: not classified
+  std::string label;      // "top" | "middle" | "bottom" | "mixed" | "refused" (by the guard) | "unstable" | anything else: not classified
 };
 
 // Writes a PNG (atomically); throws std::runtime_error when it cannot.
