@@ -185,6 +185,10 @@ void reportPoint(const Sweep& sw, const SweepPoint& p, double seconds) {
   const std::optional<std::string> status = pointStatus(dir);
   std::string result = status.value_or("failed (see log.txt)");
   if (status == "refused") result += ": " + jsonValue(readTextFile(dir + "/refused.json"), "diagnosis").value_or("");
+  if (status == "unstable") {  // which check, and when: the diagnosis up to where it says where
+    const std::string d = jsonValue(summary, "diagnosis").value_or("");
+    result += " (" + d.substr(0, d.find(", ")) + ")";
+  }
   if (const auto c = jsonValue(summary, "classification")) result += " " + *c;
   if (const auto h = jsonValue(summary, "final_h_rel")) result += ", h_rel = " + *h + " m";
   std::fprintf(stderr, "sweep: point %d/%zu (%s): %s, %.1f s\n", p.index, sw.points.size(), describe(sw, p).c_str(),

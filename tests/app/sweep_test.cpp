@@ -261,6 +261,23 @@ TEST(Sweep, PointRefusedByTheGuardIsRecordedAndTheSweepGoesOn) {
   EXPECT_NE(again.output.find("3 points, 3 done, 0 to run"), std::string::npos) << again.output;
 }
 
+// a point that goes unstable (here: any overlap above 1e-4 d stops it) is an outcome too; its
+// sweep line names the check that stopped it and when, and the diagram draws it as unstable
+TEST(Sweep, UnstablePointIsReportedWithItsCheck) {
+  const fs::path scene = writeScene("tiny.toml", kTiny);
+  const fs::path out = kDir / "unstable";
+  fs::remove_all(out);
+  const Result r = runBinary("sweep " + scene.string() + " --vary check.max_overlap=0.3,1e-4 --time 0.01 --jobs 1 --out " +
+                             out.string());
+  std::printf("%s", r.output.c_str());
+  EXPECT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.output.find("point 1/2 (check.max_overlap=1e-4): unstable (instability: check 'overlap' failed at t = "),
+            std::string::npos);
+  const std::string csv = readTextFile((out / "results.csv").string());
+  EXPECT_NE(csv.find(",completed,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",unstable,"), std::string::npos) << csv;
+}
+
 TEST(Sweep, KilledSweepResumesWithoutRedoingFinishedPoints) {
   const fs::path scene = writeScene("tiny.toml", kTiny);
   const fs::path out = kDir / "killed";
