@@ -20,7 +20,9 @@ int main(int argc, char** argv) {
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return root.exit(e);
+    // --help and --version end with 0; a usage error (unknown option, bad value) with 64, EX_USAGE
+    // of sysexits.h, apart from the scene errors (2) and the unstable runs (3)
+    return root.exit(e) == 0 ? 0 : 64;
   } catch (const sim::SceneError& e) {
     std::fprintf(stderr, "vibrobed: scene error: %s\n", e.what());
     return 2;

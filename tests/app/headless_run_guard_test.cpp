@@ -128,7 +128,7 @@ TEST(HeadlessRunGuard, NegativeTimeIsRefused) {
     const Result r = runBinary(command + scene.string() + (command == "sweep " ? " --vary frequency=50" : " --quiet") +
                                " --time -1 --out " + out.string());
     std::printf("%s: exit %d, %s", command.c_str(), r.exitCode, r.output.c_str());
-    EXPECT_NE(r.exitCode, 0);
+    EXPECT_EQ(r.exitCode, 64);  // a usage error (app/main.cpp)
     EXPECT_NE(r.output.find("--time: must be 0 or more, got -1"), std::string::npos);
     EXPECT_FALSE(fs::exists(out));
   }
