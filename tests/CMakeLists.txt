@@ -14,11 +14,13 @@ function(vibrobed_test_binary name dir libs)
                        PROPERTIES TIMEOUT 900)
   gtest_discover_tests(${name} TEST_FILTER "*Long.*-*Long.Sandwich*:*Long.Convection*:*Long.GasVibro*:*Long.CollapseDepth*" TEST_PREFIX "long." DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS long TIMEOUT 7200)
-  # S4 and S5 at thesis size: 10 s of a 30,000-particle bed (~2 h 10 min on 2 quiet cores), four
+  # S4 and S5 at thesis size: 10 s of a 30,000-particle bed (2 h 8 min on 2 quiet cores in session 9,
+  # 3-3.5 h at the 0.00081-0.00095 simulated s per wall s of sessions 21-22) after a 21 min μ = 0 point, four
   # 4-7 s runs of a 21,500-particle bed (~1 h); S6: four 9 s runs of 19,500 beads (68-93 min each by hand, two at a time: ~2 h 45 min);
-  # S7: three 0.35 s runs (0.2 s of it settling) of 79,000 beads, one thread each on the 2 cores (1 h 40 min under ctest, session 20)
+  # S7: three 0.35 s runs (0.2 s of it settling) of 79,000 beads, one thread each on the 2 cores (1 h 40 min under ctest, session 20).
+  # 6 h: S4 at the slower pace needs ~3 h 50 min, too close to 4 h
   gtest_discover_tests(${name} TEST_FILTER "*Long.Sandwich*:*Long.Convection*:*Long.GasVibro*:*Long.CollapseDepth*" TEST_PREFIX "long." DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS long TIMEOUT 14400)
+                       PROPERTIES LABELS long TIMEOUT 21600)
   gtest_discover_tests(${name} TEST_FILTER "*Stress.*" TEST_PREFIX "stress." DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS stress TIMEOUT 3600)
 endfunction()
