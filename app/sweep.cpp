@@ -26,6 +26,7 @@
 #include "app/run_output.h"
 #include "app/scene_files.h"
 #include "app/sweep_grid.h"
+#include "sim/scene/check_scene.h"
 
 namespace vibrobed::app {
 
@@ -292,6 +293,25 @@ int collect(const Sweep& sw) {
 }
 
 // How a point not done starts, with a line for those that do not start from t = 0
+// every point's scene, read and range-checked before any point runs: a value out of range at the
+// last point stops the sweep now, not after the hours of the points before it (no particles are
+// deposited; guard refusals are found by the points themselves and recorded as refused)
+bool pointScenesAreValid(const Sweep& sw) {
+  const sim::Scene base = sim::loadScene(resolveScenePath(sw.scenePath));
+  for (const SweepPoint& p : sw.points) {
+    try {
+      sim::Scene scene = base;
+      for (const std::string& s : pointOverrides(sw.axes, p, sw.vibration, sw.opt.sets)) sim::applyOverride(scene, s);
+      sim::checkSceneValues(scene);
+    } catch (const sim::SceneError& e) {
+      std::fprintf(stderr, "sweep: point %d/%zu (%s) has a scene error; no point started:\nvibrobed: scene error: %s\n",
+                   p.index, sw.points.size(), describe(sw, p).c_str(), e.what());
+      return false;
+    }
+  }
+  return true;
+}
+
 Pending pendingPoint(const Sweep& sw, const SweepPoint& p) {
   const Start start = howToStart(sw, p);
   if (start == Start::Resume) std::fprintf(stderr, "sweep: point %d resumes from its checkpoint\n", p.index);
@@ -337,6 +357,7 @@ int runSweep(const SweepOptions& opt) {
     throw std::invalid_argument("--point " + std::to_string(opt.point) + ": the grid has " +
                                 std::to_string(sw.points.size()) + " points (0.." + std::to_string(sw.points.size() - 1) + ")");
   if (opt.reanalyse) return reanalysePoints(sw);
+  if (!pointScenesAreValid(sw)) return 2;
 
   if (opt.point >= 0) {
     if (pointIsDone(sw, sw.points[opt.point])) {

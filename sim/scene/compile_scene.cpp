@@ -1,6 +1,7 @@
 // Scene -> Model + State (STYLE.md §1). Every scene key is read here (docs/scenes.md lists them);
 // pair parameters follow thesis eqs. 2.7-2.9 and 2.18, the time step eq. 2.20.
 #include "sim/scene/compile_scene.h"
+#include "sim/scene/check_scene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -355,7 +356,11 @@ void finalizeTimeStep(Model& m, double requested, const std::string& key, std::v
   m.tangentialHistory = anyFriction;
 }
 
-Compiled compileScene(const Scene& scene) {
+namespace {
+
+// the whole compile, or (keysOnly) up to the check that every key was read: every key, type and
+// range checked, no packing, no guard
+Compiled compileUpTo(const Scene& scene, bool keysOnly) {
   SceneReader r(scene);
   Compiled c;
   Model& m = c.model;
@@ -407,6 +412,7 @@ Compiled compileScene(const Scene& scene) {
   const double vibStart = r.number("vibration.start_time", 0.0, Range::nonNegative(1e6, "s"));
   readAnalysis(r, m);
   r.checkAllKeysUsed();
+  if (keysOnly) return c;
 
   m.requestedParticleStep = requestedDt;
 
@@ -448,5 +454,11 @@ Compiled compileScene(const Scene& scene) {
   initGasState(m, st);  // eps from the packing, hydrostatic p, drag coefficients
   return c;
 }
+
+}  // namespace
+
+Compiled compileScene(const Scene& scene) { return compileUpTo(scene, false); }
+
+void checkSceneValues(const Scene& scene) { compileUpTo(scene, true); }
 
 }  // namespace vibrobed::sim

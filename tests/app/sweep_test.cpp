@@ -224,15 +224,21 @@ TEST(Sweep, PointByPointThenCollect) {
   EXPECT_NE(readTextFile((out / "results.csv").string()).find("stale"), std::string::npos);
 }
 
-TEST(Sweep, SceneErrorStopsTheSweep) {
+// a value out of range at the last point stops the sweep before its first point runs (every
+// point's scene is checked up front, app/sweep.cpp), for the whole grid and for --point K alike
+TEST(Sweep, SceneErrorAtAnyPointStopsTheSweepBeforeItStarts) {
   const fs::path scene = writeScene("tiny.toml", kTiny);
   const fs::path out = kDir / "bad";
-  fs::remove_all(out);
-  const Result r = runBinary("sweep " + scene.string() + " --vary contact.restitution_normal=2,3,4 --out " + out.string());
-  EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.output.find("contact.restitution_normal"), std::string::npos);
-  EXPECT_NE(r.output.find("no more points started"), std::string::npos);
-  EXPECT_FALSE(fs::exists(out / "point_2"));
+  for (const std::string extra : {"", " --point 0"}) {
+    fs::remove_all(out);
+    const Result r =
+        runBinary("sweep " + scene.string() + " --vary contact.restitution_normal=0.9,0.8,2 --out " + out.string() + extra);
+    std::printf("sweep%s: exit %d\n%s", extra.c_str(), r.exitCode, r.output.c_str());
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.output.find("point 2/3 (contact.restitution_normal=2) has a scene error; no point started"), std::string::npos);
+    EXPECT_NE(r.output.find("contact.restitution_normal"), std::string::npos);
+    EXPECT_FALSE(fs::exists(out / "point_0"));
+  }
 }
 
 // a point whose values are each in range but do not fit together (the plate stroke of Gamma = 40
