@@ -292,7 +292,6 @@ int collect(const Sweep& sw) {
   return notDone;
 }
 
-// How a point not done starts, with a line for those that do not start from t = 0
 // every point's scene, read and range-checked before any point runs: a value out of range at the
 // last point stops the sweep now, not after the hours of the points before it (no particles are
 // deposited; guard refusals are found by the points themselves and recorded as refused)
@@ -312,6 +311,7 @@ bool pointScenesAreValid(const Sweep& sw) {
   return true;
 }
 
+// How a point not done starts, with a line for those that do not start from t = 0
 Pending pendingPoint(const Sweep& sw, const SweepPoint& p) {
   const Start start = howToStart(sw, p);
   if (start == Start::Resume) std::fprintf(stderr, "sweep: point %d resumes from its checkpoint\n", p.index);
