@@ -131,7 +131,7 @@ void runBench(const std::string& name, const BenchOptions& o) {
   else if (name == "piv") benchPiv(o);
   else if (name == "throughput") benchThroughput(o);
   else if (name == "skipping") benchSkipping(o);
-  else throw std::invalid_argument("unknown benchmark '" + name + "'");
+  else throw UsageError("unknown benchmark '" + name + "'");
   std::printf("== bench %s: %.1f s ==\n\n", name.c_str(), secondsSince(t0));
   std::fflush(stdout);
 }

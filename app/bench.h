@@ -64,6 +64,6 @@ std::vector<DemTiming> timeChapter3Bed(int particles, double width, double settl
 
 // every sub-benchmark in the order above; returns the names run
 std::vector<std::string> benchNames();
-void runBench(const std::string& name, const BenchOptions& o);  // throws std::invalid_argument for unknown names
+void runBench(const std::string& name, const BenchOptions& o);  // throws UsageError for unknown names
 
 }  // namespace vibrobed::app

@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/usage_error.h"
+
 namespace vibrobed::app {
 
 // Option checks with a readable message ("--fps: must be above 0, got -1"): CLI11 2.1's

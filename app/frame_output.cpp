@@ -54,7 +54,7 @@ FrameOutput::FrameOutput(const FrameOptions& options, const sim::Model& model, d
                          std::string outputDir)
     : options_(options), start_(startTime), end_(model.endTime) {
   if (!enabled() && !options_.movie.empty())
-    throw std::runtime_error("--movie " + options_.movie + " needs frames: add --frames N, --fps F or --phase-locked");
+    throw UsageError("--movie " + options_.movie + " needs frames: add --frames N, --fps F or --phase-locked");
   if (!enabled()) return;
   tolerance_ = std::max(1e-12, 0.5 * model.particleTimeStep * std::max(1, model.particleStepsPerGasStep));
   if (options_.color == "speed") view_.color = render::ColorMode::Speed;

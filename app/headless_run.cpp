@@ -185,10 +185,6 @@ void loadCheckpoint(const std::string& path, std::uint64_t fingerprint, const ch
 int reanalyseRun(const RunOptions& opt, sim::Compiled& compiled, const std::string& out) {
   const sim::Model& model = compiled.model;
   const sim::State& state = compiled.state;
-  if (opt.resume || opt.checkpointEvery > 0)
-    throw std::runtime_error("--reanalyse does not step the run: it cannot be combined with --resume or --checkpoint-every");
-  if (opt.frames.requested() || opt.piv.enabled)
-    throw std::runtime_error("--reanalyse writes no frames or PIV pairs: the run's own are kept");
   const std::string checkpointPath = out + "/checkpoint.bin";
   sim::Workspace work;
   sim::prepareWorkspace(model, compiled.state, work, opt.threads);
@@ -234,9 +230,25 @@ int reanalyseRun(const RunOptions& opt, sim::Compiled& compiled, const std::stri
   return 0;
 }
 
+// Options that do not go together, refused before the scene compiles (a thesis-size deposit
+// takes minutes) and before any file is written: exit code 64 (app/usage_error.h).
+void checkOptionsGoTogether(const RunOptions& opt) {
+  const bool checkpointing = opt.checkpointEvery > 0 || opt.resume;
+  if (opt.reanalyse && checkpointing)
+    throw UsageError("--reanalyse does not step the run: it cannot be combined with --resume or --checkpoint-every");
+  if (opt.reanalyse && (opt.frames.requested() || opt.piv.enabled))
+    throw UsageError("--reanalyse writes no frames or PIV pairs: the run's own are kept");
+  if (checkpointing && opt.piv.enabled)
+    throw UsageError("--piv cannot be combined with --checkpoint-every or --resume: the PIV image pairs of a run "
+                     "are not checkpointed");
+  if (!opt.frames.requested() && !opt.frames.movie.empty())
+    throw UsageError("--movie " + opt.frames.movie + " needs frames: add --frames N, --fps F or --phase-locked");
+}
+
 }  // namespace
 
 int runHeadless(const RunOptions& opt) {
+  checkOptionsGoTogether(opt);
   std::vector<std::string> sets = opt.sets;
   if (opt.time >= 0) sets.push_back(endTimeOverride(opt.time));
   const std::string out = opt.out.empty() ? "out/" + std::filesystem::path(opt.scene).stem().string() : opt.out;
@@ -266,9 +278,6 @@ int runHeadless(const RunOptions& opt) {
   if (opt.reanalyse) return reanalyseRun(opt, compiled, out);
 
   const bool checkpointing = opt.checkpointEvery > 0 || opt.resume;
-  if (checkpointing && opt.piv.enabled)
-    throw std::runtime_error("--piv cannot be combined with --checkpoint-every or --resume: the PIV image pairs of a "
-                             "run are not checkpointed");
   const std::string checkpointPath = out + "/checkpoint.bin";
   const std::uint64_t fingerprint = checkpointing ? sceneFingerprint(model.sourcePath, opt.sets) : 0;
 

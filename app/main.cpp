@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
     // --help and --version end with 0; a usage error (unknown option, bad value) with 64, EX_USAGE
     // of sysexits.h, apart from the scene errors (2) and the unstable runs (3)
     return root.exit(e) == 0 ? 0 : 64;
+  } catch (const app::UsageError& e) {
+    std::fprintf(stderr, "vibrobed: usage: %s\n", e.what());
+    return 64;
   } catch (const sim::SceneError& e) {
     std::fprintf(stderr, "vibrobed: scene error: %s\n", e.what());
     return 2;

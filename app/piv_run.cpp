@@ -64,10 +64,10 @@ int runPiv(const PivArgs& args) {
   if (args.shift == "integer") o.windowShift = sim::WindowShift::Integer;
   else if (args.shift == "subpixel") o.windowShift = sim::WindowShift::SubPixel;
   else if (args.shift == "deform") o.windowShift = sim::WindowShift::Deform;
-  else throw std::invalid_argument("piv: --shift must be integer, subpixel or deform");
+  else throw UsageError("piv: --shift must be integer, subpixel or deform");
   if (args.peak == "centroid") o.peakFit = sim::PeakFit::Centroid;
   else if (args.peak == "gaussian2d") o.peakFit = sim::PeakFit::Gaussian2D;
-  else if (args.peak != "gaussian") throw std::invalid_argument("piv: --peak must be gaussian, gaussian2d or centroid");
+  else if (args.peak != "gaussian") throw UsageError("piv: --peak must be gaussian, gaussian2d or centroid");
   const sim::GreyImage a = render::readGreyImage(args.imageA);
   const sim::GreyImage b = render::readGreyImage(args.imageB);
   sim::checkPivInput(a, b, o);
@@ -75,13 +75,13 @@ int runPiv(const PivArgs& args) {
   for (const std::string& s : args.show) {
     int i = -1, j = -1;
     if (std::sscanf(s.c_str(), "%d,%d", &i, &j) != 2)
-      throw std::invalid_argument("piv: --show expects I,J (window column, row), got '" + s + "'");
+      throw UsageError("piv: --show expects I,J (window column, row), got '" + s + "'");
     show.emplace_back(i, j);
   }
   const sim::PivField field = sim::computePiv(a, b, o);
   for (auto [i, j] : show)
     if (i < 0 || j < 0 || i >= field.nx || j >= field.ny)
-      throw std::invalid_argument("piv: --show " + std::to_string(i) + "," + std::to_string(j) +
+      throw UsageError("piv: --show " + std::to_string(i) + "," + std::to_string(j) +
                                   " is outside the " + std::to_string(field.nx) + "x" +
                                   std::to_string(field.ny) + " window grid");
   namespace fs = std::filesystem;

@@ -354,7 +354,7 @@ int runSweep(const SweepOptions& opt) {
   fs::create_directories(opt.out);
   if (opt.collect) return collect(sw) == 0 ? 0 : 1;
   if (opt.point >= int(sw.points.size()))
-    throw std::invalid_argument("--point " + std::to_string(opt.point) + ": the grid has " +
+    throw UsageError("--point " + std::to_string(opt.point) + ": the grid has " +
                                 std::to_string(sw.points.size()) + " points (0.." + std::to_string(sw.points.size() - 1) + ")");
   if (opt.reanalyse) return reanalysePoints(sw);
   if (!pointScenesAreValid(sw)) return 2;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "app/scene_files.h"
+#include "app/usage_error.h"
 #include "sim/scene/scene.h"
 
 namespace vibrobed::app {
@@ -28,7 +29,7 @@ double toNumber(const std::string& s, const std::string& option) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != s.size() || s.empty()) throw std::invalid_argument("--vary " + option + ": '" + s + "' is not a number");
+  if (used != s.size() || s.empty()) throw UsageError("--vary " + option + ": '" + s + "' is not a number");
   return v;
 }
 
@@ -44,7 +45,7 @@ std::optional<double> numberAt(const toml::table& root, const std::string& key) 
 SweepAxis parseVaryOption(const std::string& option) {
   const size_t eq = option.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == option.size())
-    throw std::invalid_argument("--vary '" + option + "': expected name=a:b:step or name=v1,v2,...");
+    throw UsageError("--vary '" + option + "': expected name=a:b:step or name=v1,v2,...");
   SweepAxis axis;
   axis.name = option.substr(0, eq);
   const std::string spec = option.substr(eq + 1);
@@ -54,24 +55,23 @@ SweepAxis parseVaryOption(const std::string& option) {
   else if (axis.name == "pressure") axis.key = "gas.pressure";
   else if (axis.name.find('.') != std::string::npos) axis.key = axis.name;
   else
-    throw std::invalid_argument("--vary " + axis.name +
-                                ": not frequency, gamma, amplitude, pressure or a dotted scene key");
+    throw UsageError("--vary " + axis.name + ": not frequency, gamma, amplitude, pressure or a dotted scene key");
   if (spec.find(':') != std::string::npos) {
     std::vector<std::string> parts;
     std::stringstream ss(spec);
     for (std::string part; std::getline(ss, part, ':');) parts.push_back(part);
-    if (parts.size() != 3) throw std::invalid_argument("--vary " + option + ": a range is a:b:step");
+    if (parts.size() != 3) throw UsageError("--vary " + option + ": a range is a:b:step");
     const double a = toNumber(parts[0], option), b = toNumber(parts[1], option), step = toNumber(parts[2], option);
-    if (!(step > 0) || b < a) throw std::invalid_argument("--vary " + option + ": needs a <= b and step > 0");
+    if (!(step > 0) || b < a) throw UsageError("--vary " + option + ": needs a <= b and step > 0");
     const int n = int(std::floor((b - a) / step + 1e-9)) + 1;
-    if (n > 10000) throw std::invalid_argument("--vary " + option + ": more than 10000 values");
+    if (n > 10000) throw UsageError("--vary " + option + ": more than 10000 values");
     for (int k = 0; k < n; ++k) axis.values.push_back(formatNumber(a + k * step));
   } else {
     std::stringstream ss(spec);
     for (std::string v; std::getline(ss, v, ',');)
       if (!v.empty()) axis.values.push_back(v);
   }
-  if (axis.values.empty()) throw std::invalid_argument("--vary " + option + ": no values");
+  if (axis.values.empty()) throw UsageError("--vary " + option + ": no values");
   if (axis.key != axis.name)  // frequency, gamma, amplitude, pressure: numbers, checked before any point starts
     for (const std::string& v : axis.values) toNumber(v, option);
   return axis;

@@ -15,7 +15,7 @@ struct SweepAxis {
 
 // "name=a:b:step" (inclusive, numeric) or "name=v1,v2,...". frequency, gamma, amplitude and
 // pressure map to vibration.frequency, vibration.gamma, vibration.amplitude, gas.pressure; any
-// other name must be a dotted scene key. Throws std::invalid_argument with the reason.
+// other name must be a dotted scene key. Throws UsageError (app/usage_error.h) with the reason.
 SweepAxis parseVaryOption(const std::string& option);
 
 struct SweepPoint {

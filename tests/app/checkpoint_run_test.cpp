@@ -303,7 +303,7 @@ TEST(CheckpointRun, RefusesCheckpointsThatDoNotFit) {
   fs::remove_all(out);
   Result r = runBinary(runArgs(out) + " --resume");
   std::printf("missing: %s", r.output.c_str());
-  EXPECT_NE(r.exitCode, 0);
+  EXPECT_EQ(r.exitCode, 1);  // a file error (README, exit codes)
   EXPECT_NE(r.output.find("no checkpoint"), std::string::npos);
 
   r = runBinary(runArgs(out) + " --time 0.004 --checkpoint-every 0.002");
@@ -314,7 +314,7 @@ TEST(CheckpointRun, RefusesCheckpointsThatDoNotFit) {
 
   r = runBinary(runArgs(out) + " --resume --set contact.friction=0.3");
   std::printf("other --set: %s", r.output.c_str());
-  EXPECT_NE(r.exitCode, 0);
+  EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("another scene"), std::string::npos);
 
   // the same scene with a comment and blank lines added (and under another name) resumes: the
@@ -330,24 +330,24 @@ TEST(CheckpointRun, RefusesCheckpointsThatDoNotFit) {
   std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
   r = runBinary(runArgs(out) + " --resume");
   std::printf("corrupt: %s", r.output.c_str());
-  EXPECT_NE(r.exitCode, 0);
+  EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("checksum mismatch"), std::string::npos);
 
   std::ofstream(file, std::ios::binary | std::ios::trunc) << good.substr(0, good.size() / 3);
   r = runBinary(runArgs(out) + " --resume");
   std::printf("truncated: %s", r.output.c_str());
-  EXPECT_NE(r.exitCode, 0);
+  EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("truncated"), std::string::npos);
 
   std::ofstream(file, std::ios::binary | std::ios::trunc) << "not a checkpoint at all";
   r = runBinary(runArgs(out) + " --resume");
   std::printf("foreign: %s", r.output.c_str());
-  EXPECT_NE(r.exitCode, 0);
+  EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("not a vibrobed checkpoint"), std::string::npos);
 
   r = runBinary(runArgs(out) + " --checkpoint-every 0.01 --piv");
   std::printf("with --piv: %s", r.output.c_str());
-  EXPECT_NE(r.exitCode, 0);
+  EXPECT_EQ(r.exitCode, 64);  // options that do not go together: a usage error
   EXPECT_NE(r.output.find("--piv cannot be combined"), std::string::npos);
 }
 
@@ -400,7 +400,7 @@ TEST(CheckpointRun, ReanalyseRewritesTheAnalysesFromTheCheckpoint) {
   for (const char* extra : {" --resume", " --checkpoint-every 0.01", " --frames 2"}) {
     r = runBinary(runArgs(out) + " --reanalyse" + extra);
     std::printf("--reanalyse%s: %s", extra, r.output.c_str());
-    EXPECT_NE(r.exitCode, 0);
+    EXPECT_EQ(r.exitCode, 64);
     EXPECT_NE(r.output.find("--reanalyse"), std::string::npos);
   }
   std::ofstream(out / "summary.json") << "{\n  \"status\": \"unstable\",\n  \"simulated_time\": 0.0291\n}\n";

@@ -134,6 +134,34 @@ TEST(HeadlessRunGuard, NegativeTimeIsRefused) {
   }
 }
 
+// options that do not go together, or a malformed --vary, are usage errors too (app/usage_error.h):
+// exit code 64, the option named, no run started
+TEST(HeadlessRunGuard, OptionsThatDoNotGoTogetherAreUsageErrors) {
+  const fs::path scene = writeScene("usage.toml", kHard);
+  const fs::path out = kDir / "usage";
+  fs::remove_all(out);
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"run " + scene.string() + " --quiet --time 0.002 --movie m.mp4", "--movie m.mp4 needs frames"},
+      {"run " + scene.string() + " --quiet --time 0.002 --piv --checkpoint-every 0.001", "--piv cannot be combined"},
+      {"sweep " + scene.string() + " --vary frequency=fifty --time 0.002", "--vary frequency=fifty: 'fifty' is not a number"},
+      {"sweep " + scene.string() + " --vary gamma=9:1:1 --time 0.002", "needs a <= b and step > 0"},
+      {"sweep " + scene.string() + " --vary gamma=2,3 --time 0.002 --point 5", "--point 5: the grid has 2 points"},
+  };
+  for (const auto& c : cases) {
+    fs::remove_all(out);
+    const Result r = runBinary(c.args + " --out " + out.string());
+    std::printf("%s: exit %d, %s", c.args.substr(0, 5).c_str(), r.exitCode, r.output.c_str());
+    EXPECT_EQ(r.exitCode, 64) << c.args;
+    EXPECT_NE(r.output.find("vibrobed: usage: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out / "stats.csv"));
+    EXPECT_FALSE(fs::exists(out / "point_0"));
+    EXPECT_EQ(r.output.find("particles, dt ="), std::string::npos) << "the scene was compiled first";
+  }
+}
+
 // the GUI session (app/gui_session.cpp): a refused slider change is shown, not thrown, and the
 // model keeps stepping with its old values; an accepted one shows the guard's notice
 TEST(GuiSessionGuard, RefusedChangeIsShownAndTheRunGoesOn) {

@@ -209,7 +209,7 @@ TEST(Sweep, PointByPointThenCollect) {
   const Result again = runBinary(args + " --point 1");
   EXPECT_NE(again.output.find("already done"), std::string::npos);
   const Result bad = runBinary(args + " --point 2");
-  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_EQ(bad.exitCode, 64);  // a usage error (app/usage_error.h)
   EXPECT_NE(bad.output.find("the grid has 2 points"), std::string::npos);
   const Result c = runBinary(args + " --collect");
   std::printf("%s", c.output.c_str());
