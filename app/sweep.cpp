@@ -26,7 +26,7 @@
 #include "app/run_output.h"
 #include "app/scene_files.h"
 #include "app/sweep_grid.h"
-#include "sim/scene/check_scene.h"
+#include "sim/scene/compile_scene.h"
 
 namespace vibrobed::app {
 

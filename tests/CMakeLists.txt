@@ -10,8 +10,15 @@ function(vibrobed_test_binary name dir libs)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE VIBROBED_BINARY="$<TARGET_FILE:vibrobed>")
-  gtest_discover_tests(${name} TEST_FILTER "-*Long.*:*Stress.*" DISCOVERY_TIMEOUT 60
+  # the timed tests of the default suite (the PIV rates of the issue, the intruder list's speed-up)
+  # run alone: beside another test on the 2 cores the same code measured 30 % fewer PIV windows per
+  # CPU-second (session 23: 15,700 against 23,700 alone), and the intruder list's 0.4 s of interleaved
+  # timing read 1.15 of the plain species' rate against 1.7-2.0 alone
+  set(timed "Piv.SpeedWindowsPerSecond:Piv.CameraSizedPairTakesAboutASecondOnTwoThreads:Intruder.OwnListKeepsTheBedFast")
+  gtest_discover_tests(${name} TEST_FILTER "-*Long.*:*Stress.*:${timed}" DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 900)
+  gtest_discover_tests(${name} TEST_FILTER "${timed}" DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
   gtest_discover_tests(${name} TEST_FILTER "*Long.*-*Long.Sandwich*:*Long.Convection*:*Long.GasVibro*:*Long.CollapseDepth*" TEST_PREFIX "long." DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS long TIMEOUT 7200)
   # S4 and S5 at thesis size: 10 s of a 30,000-particle bed (2 h 8 min on 2 quiet cores in session 9,

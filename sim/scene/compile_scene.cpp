@@ -1,7 +1,6 @@
 // Scene -> Model + State (STYLE.md §1). Every scene key is read here (docs/scenes.md lists them);
 // pair parameters follow thesis eqs. 2.7-2.9 and 2.18, the time step eq. 2.20.
 #include "sim/scene/compile_scene.h"
-#include "sim/scene/check_scene.h"
 
 #include <algorithm>
 #include <cmath>

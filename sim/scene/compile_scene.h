@@ -20,6 +20,12 @@ struct Compiled {
 // packing. Throws SceneError; never returns a Model that cannot be stepped.
 Compiled compileScene(const Scene& scene);
 
+// The same checks of the keys, types and ranges, without the packing or the stability guard: the
+// SceneError compileScene would throw for an unknown key, a wrong type or a value out of range;
+// quick (no particles deposited; a sweep checks every point before it runs one). Guard refusals
+// (GuardRefusal) are not found here.
+void checkSceneValues(const Scene& scene);
+
 // Derives k_t (eq. 2.18, or the given value), c_n, c_t (eqs. 2.7-2.9) from k_n, e_n, e_t.
 PairParameters derivePair(double normalStiffness, double tangentialStiffness, double restitutionNormal,
                           double restitutionTangential, double friction);

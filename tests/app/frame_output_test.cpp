@@ -1,5 +1,6 @@
 // Tests app/frame_output.cpp: frame times, PNG frames and a 60-frame movie checked with ffprobe.
 #include "app/frame_output.h"
+#include "app/usage_error.h"
 
 #include <gtest/gtest.h>
 
@@ -79,7 +80,7 @@ TEST(FrameOutputTest, MovieWithoutFramesIsAnError) {
   SmallRun r;
   FrameOptions o;
   o.movie = "x.mp4";
-  EXPECT_THROW(FrameOutput(o, r.model, 0, tempDir("moviealone")), std::runtime_error);
+  EXPECT_THROW(FrameOutput(o, r.model, 0, tempDir("moviealone")), UsageError);  // exit code 64 (app/main.cpp)
 }
 
 TEST(FrameOutputTest, FpsAndPhaseLockedFrameTimes) {
