@@ -1,8 +1,12 @@
-// The S5-S7 test presets (assets/scenes/*-small.toml, thesis ch. 3, 5, 6) through the built binary:
-// each loads and runs as it is, and `vibrobed run` writes its analysis (app/scene_analysis.cpp),
-// which `run --reanalyse` writes again from the run's checkpoint.
+// The test presets (assets/scenes/*-small.toml, thesis ch. 3-6) through the built binary: each
+// loads and runs as it is, and `vibrobed run` writes its analysis (app/run_analysis.cpp,
+// app/scene_analysis.cpp), which `run --reanalyse` writes again from the run's checkpoint. S1-small
+// against S2-small: the bronze rises in air, not in vacuum (thesis figs. 4.3, 4.7).
 #include <gtest/gtest.h>
 
+#include "support/temp_folders.h"
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -28,10 +32,11 @@ std::string readFile(const fs::path& p) {
 }
 
 // runs `vibrobed run PRESET --out DIR --quiet`, returns summary.json
-std::string runPreset(const std::string& preset, const fs::path& out, const std::string& extra = "") {
+std::string runPreset(const std::string& preset, const fs::path& out, const std::string& extra = "", int threads = 2) {
   fs::remove_all(out);
   const std::string log = out.string() + ".log";
-  const std::string cmd = std::string(VIBROBED_BINARY) + " run " + preset + " --quiet --threads 2 --out " + out.string() + " " + extra + " > " + log + " 2>&1";
+  const std::string cmd = std::string(VIBROBED_BINARY) + " run " + preset + " --quiet --threads " + std::to_string(threads) +
+                          " --out " + out.string() + " " + extra + " > " + log + " 2>&1";
   const int status = std::system(cmd.c_str());
   EXPECT_EQ(WEXITSTATUS(status), 0) << readFile(log);
   std::printf("%s", readFile(log).c_str());
@@ -53,7 +58,41 @@ int csvRows(const fs::path& p) {
   return n;
 }
 
-fs::path outDir(const std::string& name) { return fs::temp_directory_path() / ("vibrobed_presets_" + std::to_string(::getpid())) / name; }
+// column `name` of DIR/stats.csv with its times
+struct Series {
+  std::vector<double> t, v;
+};
+Series statsColumn(const fs::path& dir, const std::string& name) {
+  std::ifstream in(dir / "stats.csv");
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  int col = -1, k = 0;
+  for (std::string h; std::getline(hs, h, ','); ++k)
+    if (h == name) col = k;
+  Series s;
+  if (col < 0) return s;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::vector<double> row;
+    for (std::string x; std::getline(ls, x, ',');) row.push_back(std::atof(x.c_str()));
+    if (col < int(row.size())) s.t.push_back(row[0]), s.v.push_back(row[col]);
+  }
+  return s;
+}
+
+std::string text(const std::string& json, const std::string& key) {
+  std::smatch m;
+  return std::regex_search(json, m, std::regex("\"" + key + "\": \"([^\"]*)\"")) ? m[1].str() : "";
+}
+
+// one folder per process (ctest runs each test as its own process), removed at exit when the tests passed
+fs::path outDir(const std::string& name) {
+  const fs::path root = fs::temp_directory_path() / ("vibrobed_presets_" + std::to_string(::getpid()));
+  static const bool removedAtExit = (vibrobed::test::tempFolders().paths.push_back(root), true);
+  (void)removedAtExit;
+  return root / name;
+}
 
 // `run PRESET --reanalyse` on OUT, a run of PRESET with checkpoints: summary.json (but for
 // reanalysed_by) and the analysis FILES come out as the run wrote them (app/headless_run.cpp)
@@ -82,6 +121,85 @@ void expectReanalysisMatchesTheRun(const std::string& preset, const fs::path& ou
   }
   std::printf("\n");
 }
+
+// S1-small (air) and S2-small (vacuum) as they ship, 0.6 s each, with stats rows every 1/550 s (ten
+// per plate cycle). At Gamma = 11 the bed bounces with period doubling: h_rel swings by ~1 mm between
+// the two halves of its period, so the series is averaged over each period of the bed (two plate
+// cycles, 20 rows). "Rising clearly above its noise": the rise from the first to the last three
+// periods (0.11 s each) exceeds 3 times the period-to-period noise, rms(difference) / sqrt(2).
+// Thesis fig. 4.3: 0 to ~3 mm within ~1 s in air; fig. 4.7: no segregation in vacuum.
+struct Rise {
+  double first = NAN, last = NAN, noise = NAN;
+  int periods = 0;
+};
+Rise riseOverPeriods(const std::string& preset) {
+  const fs::path out = outDir(preset);
+  fs::create_directories(out.parent_path());
+  const std::string s = runPreset(preset, out, "--set output.interval=0.0018181818181818", 1);
+  EXPECT_EQ(text(s, "status"), "completed") << s;
+  EXPECT_EQ(number(s, "frequency"), 55);
+  const Series h = statsColumn(out, "h_rel");
+  EXPECT_EQ(h.t.size(), 331u);  // t = 0 ... 0.6 s
+  const int rows = 20;          // two plate cycles
+  std::vector<double> periods;
+  for (size_t i = 0; i + rows <= h.v.size(); i += rows) {
+    double sum = 0;
+    for (int k = 0; k < rows; ++k) sum += h.v[i + k];
+    periods.push_back(sum / rows);
+  }
+  Rise r;
+  r.periods = int(periods.size());
+  if (r.periods < 8) return r;
+  r.first = (periods[0] + periods[1] + periods[2]) / 3;
+  r.last = (periods[r.periods - 1] + periods[r.periods - 2] + periods[r.periods - 3]) / 3;
+  double sum = 0;
+  for (int k = 1; k < r.periods; ++k) sum += (periods[k] - periods[k - 1]) * (periods[k] - periods[k - 1]);
+  r.noise = std::sqrt(sum / (r.periods - 1) / 2);
+  std::printf("%s: h_rel over %d bed periods (2/55 s): %.3f mm (first three) -> %.3f mm (last three): rise %+.3f mm, "
+              "period-to-period noise %.3f mm (rise / noise %.1f); classification %s\n", preset.c_str(), r.periods,
+              1e3 * r.first, 1e3 * r.last, 1e3 * (r.last - r.first), 1e3 * r.noise, (r.last - r.first) / r.noise,
+              text(s, "classification").c_str());
+  return r;
+}
+
+TEST(ScenePresets, BronzeGlassSmallRisesAboveItsNoise) {
+  const Rise r = riseOverPeriods("bronze-glass-small");
+  ASSERT_GE(r.periods, 8);
+  EXPECT_GT(r.noise, 0.0);
+  EXPECT_GT(r.last - r.first, 3 * r.noise) << "in air the bronze rises";
+}
+
+TEST(ScenePresets, BronzeGlassVacuumSmallDoesNotRise) {
+  const Rise r = riseOverPeriods("bronze-glass-vacuum-small");
+  ASSERT_GE(r.periods, 8);
+  EXPECT_GT(r.noise, 0.0);
+  EXPECT_LT(r.last - r.first, 3 * r.noise) << "in vacuum the bronze does not rise";
+}
+
+// the other S1-S4 test presets load, run as they are and write their analysis: S3-small (porous
+// bottom and top) and S4-small (the sandwich system)
+void expectRunWithAnalysis(const std::string& preset) {
+  const fs::path out = outDir(preset);
+  fs::create_directories(out.parent_path());
+  const std::string s = runPreset(preset, out, "", 1);
+  ASSERT_EQ(text(s, "status"), "completed") << s;
+  const Series h = statsColumn(out, "h_rel"), gap = statsColumn(out, "bed_gap");
+  ASSERT_FALSE(gap.v.empty());
+  std::printf("%s: final h_rel %.3f mm, classification %s (intensity %.3g), largest gap %.1f um, %d profile rows, "
+              "%d cycle rows\n", preset.c_str(), 1e3 * number(s, "final_h_rel"), text(s, "classification").c_str(),
+              number(s, "segregation_intensity"), 1e6 * *std::max_element(gap.v.begin(), gap.v.end()),
+              csvRows(out / "profile.csv"), csvRows(out / "cycle.csv"));
+  EXPECT_EQ(h.t.size(), 61u);  // the preset's own output interval, 0.01 s over 0.6 s
+  EXPECT_TRUE(std::isfinite(number(s, "final_h_rel")));
+  const std::string c = text(s, "classification");
+  EXPECT_TRUE(c == "top" || c == "middle" || c == "bottom" || c == "mixed") << c;
+  EXPECT_GT(csvRows(out / "profile.csv"), 4);  // concentration against height per species
+  EXPECT_GT(csvRows(out / "cycle.csv"), 4);    // packing fraction and gap over a cycle (thesis fig. 4.4)
+}
+
+TEST(ScenePresets, BronzeGlassPorousSmallRunsWithItsAnalysis) { expectRunWithAnalysis("bronze-glass-porous-small"); }
+
+TEST(ScenePresets, SandwichSmallRunsWithItsAnalysis) { expectRunWithAnalysis("sandwich-small"); }
 
 TEST(ScenePresets, ConvectionSmallGivesAConvectionStrength) {
   const fs::path out = outDir("convection");
