@@ -176,12 +176,13 @@ TEST(ScenePresets, BronzeGlassVacuumSmallDoesNotRise) {
   EXPECT_LT(r.last - r.first, 3 * r.noise) << "in vacuum the bronze does not rise";
 }
 
-// the other S1-S4 test presets load, run as they are and write their analysis: S3-small (porous
-// bottom and top) and S4-small (the sandwich system)
+// the other S1-S4 test presets load, run and write their analysis: S3-small (porous bottom and
+// top) and S4-small (the sandwich system), 0.2 s of their 0.6 s (11 plate cycles; the whole 0.6 s
+// took 52-61 s each, a fifth of the default suite's time for no other check)
 void expectRunWithAnalysis(const std::string& preset) {
   const fs::path out = outDir(preset);
   fs::create_directories(out.parent_path());
-  const std::string s = runPreset(preset, out, "", 1);
+  const std::string s = runPreset(preset, out, "--time 0.2", 1);
   ASSERT_EQ(text(s, "status"), "completed") << s;
   const Series h = statsColumn(out, "h_rel"), gap = statsColumn(out, "bed_gap");
   ASSERT_FALSE(gap.v.empty());
@@ -189,7 +190,7 @@ void expectRunWithAnalysis(const std::string& preset) {
               "%d cycle rows\n", preset.c_str(), 1e3 * number(s, "final_h_rel"), text(s, "classification").c_str(),
               number(s, "segregation_intensity"), 1e6 * *std::max_element(gap.v.begin(), gap.v.end()),
               csvRows(out / "profile.csv"), csvRows(out / "cycle.csv"));
-  EXPECT_EQ(h.t.size(), 61u);  // the preset's own output interval, 0.01 s over 0.6 s
+  EXPECT_EQ(h.t.size(), 21u);  // the preset's own output interval, 0.01 s
   EXPECT_TRUE(std::isfinite(number(s, "final_h_rel")));
   const std::string c = text(s, "classification");
   EXPECT_TRUE(c == "top" || c == "middle" || c == "bottom" || c == "mixed") << c;
