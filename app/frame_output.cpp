@@ -50,11 +50,15 @@ void addFrameOptions(CLI::App& command, FrameOptions& o) {
   command.add_option("--camera", o.camera, "camera")->check(CLI::IsMember({"front", "orbit"}));
 }
 
+void checkFrameOptions(const FrameOptions& o) {
+  if (!o.requested() && !o.movie.empty())
+    throw UsageError("--movie " + o.movie + " needs frames: add --frames N, --fps F or --phase-locked");
+}
+
 FrameOutput::FrameOutput(const FrameOptions& options, const sim::Model& model, double startTime,
                          std::string outputDir)
     : options_(options), start_(startTime), end_(model.endTime) {
-  if (!enabled() && !options_.movie.empty())
-    throw UsageError("--movie " + options_.movie + " needs frames: add --frames N, --fps F or --phase-locked");
+  checkFrameOptions(options_);
   if (!enabled()) return;
   tolerance_ = std::max(1e-12, 0.5 * model.particleTimeStep * std::max(1, model.particleStepsPerGasStep));
   if (options_.color == "speed") view_.color = render::ColorMode::Speed;

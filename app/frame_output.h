@@ -31,6 +31,10 @@ struct FrameOptions {
 // Adds the frame options to a command (vibrobed run, the GUI's headless fallback).
 void addFrameOptions(CLI::App& command, FrameOptions& options);
 
+// Throws UsageError for frame options that do not go together (--movie without frames); called by
+// FrameOutput and, before the scene compiles, by `vibrobed run`.
+void checkFrameOptions(const FrameOptions& options);
+
 // Writes <outputDir>/frames/frame_00000.png ...; creates its OSMesa context only when frames are
 // asked for, so a run without frames pays nothing. Frame times are fixed up front from the Model.
 class FrameOutput {

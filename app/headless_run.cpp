@@ -241,8 +241,7 @@ void checkOptionsGoTogether(const RunOptions& opt) {
   if (checkpointing && opt.piv.enabled)
     throw UsageError("--piv cannot be combined with --checkpoint-every or --resume: the PIV image pairs of a run "
                      "are not checkpointed");
-  if (!opt.frames.requested() && !opt.frames.movie.empty())
-    throw UsageError("--movie " + opt.frames.movie + " needs frames: add --frames N, --fps F or --phase-locked");
+  checkFrameOptions(opt.frames);
 }
 
 }  // namespace

@@ -12,24 +12,18 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "support/run_binary.h"
+#include "support/run_files.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
 using vibrobed::test::readFile;
-
-double number(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(json, m, std::regex("\"" + key + "\": (-?[0-9.eE+-]+)"))) return NAN;
-  return std::stod(m[1]);
-}
+using vibrobed::test::jsonNumber;
 
 struct Point {
   std::string label, args;
@@ -97,27 +91,12 @@ std::vector<std::string> runSeries(const std::string& series, const std::string&
 
 // mean of column `name` of DIR/stats.csv over rows with t0 <= t <= t1
 double statsMean(const fs::path& dir, const std::string& name, double t0, double t1) {
-  std::ifstream in(dir / "stats.csv");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
-  const size_t col = std::find(header.begin(), header.end(), name) - header.begin();
-  double sum = 0;
-  int n = 0;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::vector<double> v;
-    for (std::string x; std::getline(ls, x, ',');) v.push_back(std::atof(x.c_str()));
-    if (col < v.size() && v[0] >= t0 - 1e-9 && v[0] <= t1 + 1e-9) sum += v[col], ++n;
-  }
-  return n ? sum / n : NAN;
+  return vibrobed::test::meanOver(vibrobed::test::statsColumn(dir, name), t0, t1);
 }
 
 std::string classification(const std::string& json) {
-  std::smatch m;
-  return std::regex_search(json, m, std::regex("\"classification\": \"([a-z]+)\"")) ? m[1].str() : "none";
+  const std::string c = vibrobed::test::jsonText(json, "classification");
+  return c.empty() ? "none" : c;
 }
 
 // S1 (thesis fig. 4.3), S2 (vacuum, fig. 4.7) and S3 (porous bottom and top; porous bottom only,
@@ -136,7 +115,7 @@ TEST(ScenePresetsLong, BronzeRisesInAirNotInVacuumNorBetweenTwoPorousWalls) {
     hEnd.push_back(statsMean(root / runs[k].label, "h_rel", 1.0, 1.2));
     std::printf("%s %s: h_rel %.3g mm (0.9-1.1 s), %.3g mm (1.0-1.2 s), final %.3g mm, classification %s\n",
                 runs[k].preset.c_str(), runs[k].args.c_str(), 1e3 * h1[k], 1e3 * hEnd[k],
-                1e3 * number(s[k], "final_h_rel"), classification(s[k]).c_str());
+                1e3 * jsonNumber(s[k], "final_h_rel"), classification(s[k]).c_str());
   }
   // S1: h_rel from 0 to ~3 mm within ~1 s (thesis fig. 4.3)
   EXPECT_GT(h1[0], 2e-3);
@@ -169,7 +148,7 @@ TEST(ScenePresetsLong, SandwichFormsAndBronzeSinksWithoutParticleFriction) {
   std::printf("S4-small, mu = 0: h_rel %.3g mm (11-12 s)\n", 1e3 * statsMean(root / "mu_pp_0_small", "h_rel", 11, 12));
   for (const std::string& j : s)
     std::printf("  classification %s, intensity %.3g, glass share above %.3g, below %.3g\n", classification(j).c_str(),
-                number(j, "segregation_intensity"), number(j, "light_share_above"), number(j, "light_share_below"));
+                jsonNumber(j, "segregation_intensity"), jsonNumber(j, "light_share_above"), jsonNumber(j, "light_share_below"));
   EXPECT_EQ(classification(s[0]), "middle");
   EXPECT_EQ(classification(s[1]), "bottom");
 }
@@ -188,11 +167,11 @@ TEST(ScenePresetsLong, ConvectionStrengthFallsWithFrequency) {
   const double thesis[] = {80e-3, 26e-3, 15e-3, 4.5e-3};  // table 3.1 (experiments): 90 % - 10 %
   std::vector<double> strength;
   for (size_t k = 0; k < f.size(); ++k) {
-    strength.push_back(number(s[k], "convection_strength"));
+    strength.push_back(jsonNumber(s[k], "convection_strength"));
     std::printf("S5 %g Hz, Gamma 9.1: v_z 10 %% %.4g, 90 %% %.4g m/s, range %.4g +- %.2g m/s (thesis table 3.1: %.3g m/s), "
                 "%g fields, %g windows\n",
-                f[k], number(s[k], "convection_vz_p10"), number(s[k], "convection_vz_p90"), strength[k],
-                number(s[k], "convection_strength_error"), thesis[k], number(s[k], "field_samples"), number(s[k], "field_windows"));
+                f[k], jsonNumber(s[k], "convection_vz_p10"), jsonNumber(s[k], "convection_vz_p90"), strength[k],
+                jsonNumber(s[k], "convection_strength_error"), thesis[k], jsonNumber(s[k], "field_samples"), jsonNumber(s[k], "field_windows"));
   }
   for (size_t k = 1; k < f.size(); ++k) EXPECT_LT(strength[k], strength[k - 1]) << f[k] << " Hz vs " << f[k - 1] << " Hz";
 }
@@ -219,18 +198,18 @@ TEST(ScenePresetsLong, GasVibroRmsGrowsWithGamma) {
   const double thesisFlux[] = {0.0736, 0.0816, 0.0863, 0.106};  // table 5.3
   std::vector<double> rms;
   for (size_t k = 0; k < gamma.size(); ++k) {
-    rms.push_back(number(s[k], "field_rms"));
+    rms.push_back(jsonNumber(s[k], "field_rms"));
     std::printf("S6 10 Hz, Gamma %g: RMS velocity %.4g +- %.2g m/s, debiased %.4g (thesis table 5.4: %.3g; noise per "
                 "window %.3g m/s), RMS flux %.4g m/s (table 5.3: %.3g), %g fields, %g windows\n",
-                gamma[k], rms[k], number(s[k], "field_rms_error"), number(s[k], "field_rms_debiased"), thesis[k],
-                number(s[k], "field_rms_noise"), number(s[k], "flux_rms"), thesisFlux[k], number(s[k], "field_samples"),
-                number(s[k], "field_windows"));
+                gamma[k], rms[k], jsonNumber(s[k], "field_rms_error"), jsonNumber(s[k], "field_rms_debiased"), thesis[k],
+                jsonNumber(s[k], "field_rms_noise"), jsonNumber(s[k], "flux_rms"), thesisFlux[k], jsonNumber(s[k], "field_samples"),
+                jsonNumber(s[k], "field_windows"));
   }
   // the rise against the jackknife errors: a weighted straight line through the four points
   double sw = 0, sx = 0, sy = 0;
   std::vector<double> w;
   for (size_t k = 0; k < gamma.size(); ++k) {
-    const double e = number(s[k], "field_rms_error");
+    const double e = jsonNumber(s[k], "field_rms_error");
     w.push_back(e > 0 ? 1 / (e * e) : 0);
     sw += w[k], sx += w[k] * gamma[k], sy += w[k] * rms[k];
   }
@@ -262,11 +241,11 @@ TEST(ScenePresetsLong, CollapseDepthGrowsWithImpactSpeed) {
   const std::vector<std::string> s = runSeries("impact", "impact", common, points, 0.025);
   std::vector<double> zc;
   for (size_t k = 0; k < v.size(); ++k) {
-    zc.push_back(number(s[k], "z_c"));
+    zc.push_back(jsonNumber(s[k], "z_c"));
     std::printf("S7 v0 = %g m/s: void %.4g m deep, z_c = %.4g m (thesis table 6.2: %.3g m), t_c = %.4g s, t_c,close = %.4g s "
                 "(thesis ~0.05 s), bed surface %.4g m, bed RMS velocity at the release %.3g m/s\n",
-                v[k], number(s[k], "void_depth_max"), zc[k], thesis[k], number(s[k], "t_c"), number(s[k], "t_c_close"),
-                number(s[k], "bed_surface"), number(s[k], "bed_rms_velocity_at_release"));
+                v[k], jsonNumber(s[k], "void_depth_max"), zc[k], thesis[k], jsonNumber(s[k], "t_c"), jsonNumber(s[k], "t_c_close"),
+                jsonNumber(s[k], "bed_surface"), jsonNumber(s[k], "bed_rms_velocity_at_release"));
     EXPECT_NE(s[k].find("\"bed_at_rest_at_release\": true"), std::string::npos) << v[k] << " m/s: the bed was still settling";
   }
   for (size_t k = 0; k < v.size(); ++k) EXPECT_TRUE(std::isfinite(zc[k])) << "no collapse detected at " << v[k] << " m/s";

@@ -4,6 +4,8 @@
 // against S2-small: the bronze rises in air, not in vacuum (thesis figs. 4.3, 4.7).
 #include <gtest/gtest.h>
 
+#include "support/run_binary.h"
+#include "support/run_files.h"
 #include "support/temp_folders.h"
 
 #include <algorithm>
@@ -12,8 +14,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,12 +24,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using vibrobed::test::readFile;
+using vibrobed::test::Series;
+using vibrobed::test::statsColumn;
+using vibrobed::test::jsonNumber;
+using vibrobed::test::jsonText;
 
 // runs `vibrobed run PRESET --out DIR --quiet`, returns summary.json
 std::string runPreset(const std::string& preset, const fs::path& out, const std::string& extra = "", int threads = 2) {
@@ -43,12 +42,6 @@ std::string runPreset(const std::string& preset, const fs::path& out, const std:
   return readFile(out / "summary.json");
 }
 
-double number(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(json, m, std::regex("\"" + key + "\": (-?[0-9.eE+-]+)"))) return NAN;
-  return std::stod(m[1]);
-}
-
 int csvRows(const fs::path& p) {
   std::ifstream in(p);
   std::string line;
@@ -56,34 +49,6 @@ int csvRows(const fs::path& p) {
   while (std::getline(in, line))
     if (!line.empty() && line[0] != '#') ++n;
   return n;
-}
-
-// column `name` of DIR/stats.csv with its times
-struct Series {
-  std::vector<double> t, v;
-};
-Series statsColumn(const fs::path& dir, const std::string& name) {
-  std::ifstream in(dir / "stats.csv");
-  std::string line;
-  std::getline(in, line);
-  std::stringstream hs(line);
-  int col = -1, k = 0;
-  for (std::string h; std::getline(hs, h, ','); ++k)
-    if (h == name) col = k;
-  Series s;
-  if (col < 0) return s;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::vector<double> row;
-    for (std::string x; std::getline(ls, x, ',');) row.push_back(std::atof(x.c_str()));
-    if (col < int(row.size())) s.t.push_back(row[0]), s.v.push_back(row[col]);
-  }
-  return s;
-}
-
-std::string text(const std::string& json, const std::string& key) {
-  std::smatch m;
-  return std::regex_search(json, m, std::regex("\"" + key + "\": \"([^\"]*)\"")) ? m[1].str() : "";
 }
 
 // one folder per process (ctest runs each test as its own process), removed at exit when the tests passed
@@ -136,8 +101,8 @@ Rise riseOverPeriods(const std::string& preset) {
   const fs::path out = outDir(preset);
   fs::create_directories(out.parent_path());
   const std::string s = runPreset(preset, out, "--set output.interval=0.0018181818181818", 1);
-  EXPECT_EQ(text(s, "status"), "completed") << s;
-  EXPECT_EQ(number(s, "frequency"), 55);
+  EXPECT_EQ(jsonText(s, "status"), "completed") << s;
+  EXPECT_EQ(jsonNumber(s, "frequency"), 55);
   const Series h = statsColumn(out, "h_rel");
   EXPECT_EQ(h.t.size(), 331u);  // t = 0 ... 0.6 s
   const int rows = 20;          // two plate cycles
@@ -158,7 +123,7 @@ Rise riseOverPeriods(const std::string& preset) {
   std::printf("%s: h_rel over %d bed periods (2/55 s): %.3f mm (first three) -> %.3f mm (last three): rise %+.3f mm, "
               "period-to-period noise %.3f mm (rise / noise %.1f); classification %s\n", preset.c_str(), r.periods,
               1e3 * r.first, 1e3 * r.last, 1e3 * (r.last - r.first), 1e3 * r.noise, (r.last - r.first) / r.noise,
-              text(s, "classification").c_str());
+              jsonText(s, "classification").c_str());
   return r;
 }
 
@@ -183,16 +148,16 @@ void expectRunWithAnalysis(const std::string& preset) {
   const fs::path out = outDir(preset);
   fs::create_directories(out.parent_path());
   const std::string s = runPreset(preset, out, "--time 0.2", 1);
-  ASSERT_EQ(text(s, "status"), "completed") << s;
+  ASSERT_EQ(jsonText(s, "status"), "completed") << s;
   const Series h = statsColumn(out, "h_rel"), gap = statsColumn(out, "bed_gap");
   ASSERT_FALSE(gap.v.empty());
   std::printf("%s: final h_rel %.3f mm, classification %s (intensity %.3g), largest gap %.1f um, %d profile rows, "
-              "%d cycle rows\n", preset.c_str(), 1e3 * number(s, "final_h_rel"), text(s, "classification").c_str(),
-              number(s, "segregation_intensity"), 1e6 * *std::max_element(gap.v.begin(), gap.v.end()),
+              "%d cycle rows\n", preset.c_str(), 1e3 * jsonNumber(s, "final_h_rel"), jsonText(s, "classification").c_str(),
+              jsonNumber(s, "segregation_intensity"), 1e6 * *std::max_element(gap.v.begin(), gap.v.end()),
               csvRows(out / "profile.csv"), csvRows(out / "cycle.csv"));
   EXPECT_EQ(h.t.size(), 21u);  // the preset's own output interval, 0.01 s
-  EXPECT_TRUE(std::isfinite(number(s, "final_h_rel")));
-  const std::string c = text(s, "classification");
+  EXPECT_TRUE(std::isfinite(jsonNumber(s, "final_h_rel")));
+  const std::string c = jsonText(s, "classification");
   EXPECT_TRUE(c == "top" || c == "middle" || c == "bottom" || c == "mixed") << c;
   EXPECT_GT(csvRows(out / "profile.csv"), 4);  // concentration against height per species
   EXPECT_GT(csvRows(out / "cycle.csv"), 4);    // packing fraction and gap over a cycle (thesis fig. 4.4)
@@ -207,18 +172,18 @@ TEST(ScenePresets, ConvectionSmallGivesAConvectionStrength) {
   fs::create_directories(out.parent_path());
   const std::string s = runPreset("convection-small", out);
   ASSERT_NE(s.find("\"status\": \"completed\""), std::string::npos) << s;
-  const double strength = number(s, "convection_strength"), p10 = number(s, "convection_vz_p10"), p90 = number(s, "convection_vz_p90");
+  const double strength = jsonNumber(s, "convection_strength"), p10 = jsonNumber(s, "convection_vz_p10"), p90 = jsonNumber(s, "convection_vz_p90");
   std::printf("convection-small: %g phase-locked fields, v_z 10 %% %.4g m/s, 90 %% %.4g m/s, strength %.4g m/s over %g windows\n",
-              number(s, "field_samples"), p10, p90, strength, number(s, "field_windows"));
-  const double error = number(s, "convection_strength_error");
+              jsonNumber(s, "field_samples"), p10, p90, strength, jsonNumber(s, "field_windows"));
+  const double error = jsonNumber(s, "convection_strength_error");
   std::printf("convection-small: strength error (delete-half jackknife over 8 groups) %.3g m/s\n", error);
   EXPECT_TRUE(std::isfinite(strength));
   EXPECT_GT(strength, 0.0);
   EXPECT_GT(error, 0.0);
   EXPECT_LT(error, strength);
   EXPECT_LT(strength, 1.0);  // a bed at Gamma = 9.1 does not convect at metres per second
-  EXPECT_GE(number(s, "field_samples"), 8);
-  EXPECT_GT(number(s, "field_windows"), 4);
+  EXPECT_GE(jsonNumber(s, "field_samples"), 8);
+  EXPECT_GT(jsonNumber(s, "field_windows"), 4);
   EXPECT_GT(csvRows(out / "velocity_field.csv"), 4);
   EXPECT_GT(csvRows(out / "histogram_vz.csv"), 10);
 }
@@ -228,18 +193,18 @@ TEST(ScenePresets, GasVibroSmallGivesAnRms) {
   fs::create_directories(out.parent_path());
   const std::string s = runPreset("gas-vibro-small", out, "--checkpoint-every 1");
   ASSERT_NE(s.find("\"status\": \"completed\""), std::string::npos) << s;
-  const double rms = number(s, "field_rms"), flux = number(s, "flux_rms");
-  const double noise = number(s, "field_rms_noise");
+  const double rms = jsonNumber(s, "field_rms"), flux = jsonNumber(s, "flux_rms");
+  const double noise = jsonNumber(s, "field_rms_noise");
   std::printf("gas-vibro-small: %g sampled fields, RMS velocity %.4g m/s (halves %.4g, %.4g; sampling noise %.4g m/s), "
-              "RMS flux %.4g m/s\n", number(s, "field_samples"), rms, number(s, "field_rms_first_half"),
-              number(s, "field_rms_second_half"), noise, flux);
+              "RMS flux %.4g m/s\n", jsonNumber(s, "field_samples"), rms, jsonNumber(s, "field_rms_first_half"),
+              jsonNumber(s, "field_rms_second_half"), noise, flux);
   EXPECT_TRUE(std::isfinite(rms));
   // ten samples of a bubbling bed: the split-half noise is of the order of the field itself
   EXPECT_GT(noise, 0.0);
   EXPECT_LT(noise, 2 * rms);
   EXPECT_GT(rms, 0.0);
   EXPECT_LT(flux, rms);  // the flux is eps_s v (table 5.3 < table 5.4)
-  EXPECT_GE(number(s, "field_samples"), 9);
+  EXPECT_GE(jsonNumber(s, "field_samples"), 9);
   EXPECT_GT(csvRows(out / "flux_field.csv"), 4);
   expectReanalysisMatchesTheRun("gas-vibro-small", out, {"velocity_field.csv", "flux_field.csv", "profile.csv"});
 }
@@ -251,14 +216,14 @@ TEST(ScenePresets, ImpactSmallReportsATrajectory) {
   ASSERT_NE(s.find("\"status\": \"completed\""), std::string::npos) << s;
   const int rows = csvRows(out / "trajectory.csv");
   std::printf("impact-small: %d trajectory rows, impact speed %.4g m/s, bed surface %.4g m, void up to %.4g m deep, z_c %.4g m, t_c %.4g s\n",
-              rows, number(s, "impact_speed"), number(s, "bed_surface"), number(s, "void_depth_max"), number(s, "z_c"), number(s, "t_c"));
+              rows, jsonNumber(s, "impact_speed"), jsonNumber(s, "bed_surface"), jsonNumber(s, "void_depth_max"), jsonNumber(s, "z_c"), jsonNumber(s, "t_c"));
   EXPECT_GE(rows, 45);  // 1 ms rows over the 50 ms after the release
-  EXPECT_NEAR(number(s, "impact_speed"), 2.0, 0.05);
-  EXPECT_GT(number(s, "bed_surface"), 0.01);
+  EXPECT_NEAR(jsonNumber(s, "impact_speed"), 2.0, 0.05);
+  EXPECT_GT(jsonNumber(s, "bed_surface"), 0.01);
   // the settling brought the deposited bed to rest before the release
-  std::printf("impact-small: bed RMS velocity at the release %.3g m/s\n", number(s, "bed_rms_velocity_at_release"));
+  std::printf("impact-small: bed RMS velocity at the release %.3g m/s\n", jsonNumber(s, "bed_rms_velocity_at_release"));
   EXPECT_NE(s.find("\"bed_at_rest_at_release\": true"), std::string::npos);
-  EXPECT_GT(number(s, "void_depth_max"), 0.005);  // the sphere made a void
+  EXPECT_GT(jsonNumber(s, "void_depth_max"), 0.005);  // the sphere made a void
   // the intruder went into the bed and was slowed by it
   std::ifstream in(out / "trajectory.csv");
   std::string line, last;
@@ -266,7 +231,7 @@ TEST(ScenePresets, ImpactSmallReportsATrajectory) {
   while (std::getline(in, line)) last = line;
   double t, x, z, vx, vz;
   ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf,%lf,%lf,%lf", &t, &x, &z, &vx, &vz), 5);
-  EXPECT_LT(z, number(s, "bed_surface"));
+  EXPECT_LT(z, jsonNumber(s, "bed_surface"));
   EXPECT_GT(vz, -2.0);
   expectReanalysisMatchesTheRun("impact-small", out, {"trajectory.csv"});
 }
