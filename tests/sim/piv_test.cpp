@@ -517,14 +517,16 @@ TEST(Piv, SpeedWindowsPerSecond) {
 }
 
 // The reference case: a 1280 x 1024 pair, 32 px windows at 75 % overlap (~20,000 windows),
-// two passes and the median test, on 2 threads: "about a second" (the best of 5; of 3 it read 0.82-1.47 s
-// on the quiet but noisy cores of session 23; docs/benchmarks.md has 0.62 s from an earlier session).
+// two passes and the median test, on 2 threads: "about a second" (the best of 10, about 10 s: on the
+// noisy cores of session 23 the best of 3 read 0.82-1.47 s alone, and the best of 5 1.53 s once in a
+// slow spell of the whole suite's end, against 0.82-0.95 s just after; docs/benchmarks.md has 0.62 s
+// from an earlier session).
 TEST(Piv, CameraSizedPairTakesAboutASecondOnTwoThreads) {
   const Pair pair = makePair(Seeding::Small, 1280, 1024, uniform(3.2, 1.4), 12);
   PivOptions o = options(32, 8, 2);
   omp_set_num_threads(std::min(2, omp_get_num_procs()));
   double best, bestCpu;
-  const size_t windows = bestPivTimes(pair, o, 5, CLOCK_PROCESS_CPUTIME_ID, &best, &bestCpu);
+  const size_t windows = bestPivTimes(pair, o, 10, CLOCK_PROCESS_CPUTIME_ID, &best, &bestCpu);
   omp_set_num_threads(omp_get_num_procs());
   // the CPU seconds of both threads, halved: the wall time on two cores of its own (other processes
   // on a shared machine stretch the wall time, not this)
